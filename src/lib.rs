@@ -17,6 +17,7 @@
 pub mod bearings;
 pub mod bench;
 pub mod control;
+pub mod examples;
 pub mod export;
 pub mod fe;
 pub mod geometry;

@@ -1,13 +1,19 @@
-//! Model description: plain serde specs of a gearbox (shafts, gears, bearings, meshes, loads).
+//! Model description and the model builder.
 //!
-//! A [`GearboxSpec`] is what a script builds and what is saved and loaded as JSON. It holds
-//! numbers only: the mesh enters as base radii, angles and a mean stiffness
-//! ([`MeshCouplingSpec`]), so this stage does not depend on the gear-geometry code.
+//! A [`GearboxSpec`] is what is saved and loaded as JSON. It holds numbers only: the mesh
+//! enters as base radii, angles and a mean stiffness ([`MeshCouplingSpec`]).
 //! [`GearboxSpec::validate`] checks every number and name; shafts are placed in the xy-plane
 //! from their meshes by `crate::fe::place_shafts`, and assembled by `crate::fe::assemble`.
+//!
+//! The builder [`Gearbox`] is how a gearbox is made from gears and pairs, from Rust or from a
+//! script: it keeps the geometry beside the spec and resolves driving senses, mesh stiffness
+//! and backlash from the pairs (see `builder.rs`). It sits above geometry, stiffness and
+//! statics; the spec types below it depend on none of them.
 
+mod builder;
 mod gearbox;
 
+pub use builder::*;
 pub use gearbox::*;
 
 use crate::material::MaterialError;

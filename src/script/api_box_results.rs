@@ -1,6 +1,5 @@
-//! Analyses of a `gearbox`: modes (`box.modes(n)`), statics (`box.static()`), the STE with
-//! flexible shafts (`box.ste(pair, #{ shafts: "flexible" })`) and the 1D model built from it
-//! (`box.simulate_1d(sweep, #{ … })`).
+//! Modes (`box.modes(n)`) and statics (`box.static()`) of a `gearbox`, and their result types;
+//! the analyses that lead to other types are in `api_box_runs.rs`.
 
 use super::api_box::Gearbox;
 use super::args::{count, engine_err, fail, Opts, RResult};
@@ -10,9 +9,9 @@ use crate::geometry::Pair;
 use crate::plot::LinePlot;
 use crate::series::{fmt_num, Series};
 use crate::solve::modal::{self, ModalParams, ModalResults};
-use crate::solve::statics::{self, StaticResults};
+use crate::solve::statics::StaticResults;
 use crate::units::MM;
-use rhai::{Array, Dynamic, Engine, Map, NativeCallContext, INT};
+use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::sync::Arc;
 
 /// Modes of an assembled gearbox.
@@ -141,17 +140,7 @@ fn energy_map(sys: &System, m: &modal::Mode, names: &[String]) -> Map {
 /// The static solution of `b` at its own torques, scaled so the input torque is `torque` when given.
 pub fn solve_static(b: &Gearbox, torque: Option<f64>) -> RResult<Static> {
     let sys = b.system()?;
-    let mut f = sys.force.clone();
-    if let Some(t) = torque {
-        let given: f64 = b.spec.torques.iter().map(|x| x.torque).sum();
-        if given == 0.0 {
-            return fail(
-                "static: the gearbox has no input torque to scale; add box.torque(shaft, at, T)",
-            );
-        }
-        f.iter_mut().for_each(|v| *v *= t / given);
-    }
-    let r = statics::statics_with_force(&sys, &f).map_err(|e| b.located(&e.to_string()))?;
+    let r = b.statics_of(&sys, torque).map_err(engine_err)?;
     Ok(Static {
         results: Arc::new(r),
         meshes: sys.meshes.iter().map(|m| m.name.clone()).collect(),
@@ -245,8 +234,8 @@ fn section_series(s: &Static, shaft: &str, what: &str) -> RResult<Series> {
     .map_err(engine_err)
 }
 
-/// Register modes, statics, the flexible-shaft STE and the gearbox's 1D model.
-pub fn register(engine: &mut Engine, ctx: &Ctx) {
+/// Register modes and statics.
+pub fn register(engine: &mut Engine, _ctx: &Ctx) {
     engine.register_type_with_name::<Modes>("modes");
     engine.register_type_with_name::<Static>("static_solution");
     def(engine, "modes", &["box: &mut gearbox", "n: int", "modes"],
@@ -415,116 +404,6 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             Ok(super::api_plot::Plot(p))
         });
 
-    let c = Arc::clone(ctx);
-    def(engine, "ste", &["box: &mut gearbox", "pair: mesh", "opts: map", "ste"],
-        "The STE of a connected pair with #{ shafts: \"rigid\" | \"flexible\" (misalignment from the static deflection at this torque), torque (pinion, N·m), … pair.ste options }.",
-        move |nc: NativeCallContext, b: &mut Gearbox, p: Pair, m: Map| -> RResult<super::api_ste::Ste> {
-            let mut m = m;
-            let shafts = m.remove("shafts").map(|v| v.to_string()).unwrap_or_else(|| "flexible".into());
-            let torque = match m.get("torque") {
-                Some(t) => super::args::num(t, "ste: torque")?,
-                None => return fail("ste: option `torque` (pinion torque, N·m) is required"),
-            };
-            if shafts == "flexible" {
-                let st0 = solve_static(b, Some(1.0))?;
-                let i = mesh_index(&st0.meshes, &p)?;
-                // Pinion torque per unit input torque: F_n·r_b1·cos β_b (normal force to torque).
-                let per_unit = st0.results.meshes[i].force * p.pinion.base_radius * p.base_helix_angle.cos();
-                if per_unit.abs() < 1e-12 {
-                    return fail("ste: the static solution carries no load through this mesh");
-                }
-                let st = solve_static(b, Some(torque / per_unit))?;
-                m.insert("misalignment".into(), Dynamic::from_float(st.results.meshes[i].misalignment));
-                if !m.contains_key("label") {
-                    m.insert("label".into(), Dynamic::from(format!("flexible shafts, misalignment {} µm", fmt_num(st.results.meshes[i].misalignment / 1e-6))));
-                }
-            } else if shafts != "rigid" {
-                return fail(format!("ste: shafts \"{shafts}\" is unknown; use \"rigid\" or \"flexible\""));
-            } else if !m.contains_key("label") {
-                m.insert("label".into(), Dynamic::from("rigid shafts"));
-            }
-            super::api_ste::compute(&nc, &c, &p, &m)
-        });
-    let c = Arc::clone(ctx);
-    def(engine, "simulate_1d", &["box: &mut gearbox", "sweep: sweep", "opts: map", "oned_results"],
-        "The paper's 1D model of the gearbox's first mesh, with the mounted gears' polar inertias: #{ stiffness (required), steps_per_mesh, … oned options }.",
-        move |nc: NativeCallContext, b: &mut Gearbox, sweep: crate::sweep::SpeedProfile, m: Map| -> RResult<super::api_oned::OnedRun> {
-            let Some((pair, _)) = b.pairs.first().cloned() else {
-                return fail("simulate_1d: the gearbox has no mesh; connect a pair first");
-            };
-            let mut model_opts = m.clone();
-            let mut run_opts = Map::new();
-            for k in ["steps_per_mesh", "record", "every"] {
-                if let Some(v) = model_opts.remove(k) {
-                    run_opts.insert(k.into(), v);
-                }
-            }
-            let inertia = |g: &str| b.spec.gears.iter().find(|x| x.gear == g).map(|x| x.polar_inertia);
-            if let (false, Some(i1)) = (model_opts.contains_key("inertia1"), inertia(&pair.pinion.spec.name)) {
-                model_opts.insert("inertia1".into(), Dynamic::from_float(i1));
-            }
-            if let (false, Some(i2)) = (model_opts.contains_key("inertia2"), inertia(&pair.wheel.spec.name)) {
-                model_opts.insert("inertia2".into(), Dynamic::from_float(i2));
-            }
-            if !model_opts.contains_key("torque") {
-                let t: f64 = b.spec.torques.iter().map(|x| x.torque).sum();
-                if t != 0.0 {
-                    model_opts.insert("torque".into(), Dynamic::from_float(t));
-                }
-            }
-            let model = super::api_oned::model_of(&pair, &model_opts)?;
-            super::api_oned::run(&c, &nc, &model, &sweep, &run_opts)
-        });
-    def(engine, "campbell", &["box: &mut gearbox", "opts: map", "campbell"],
-        "Campbell diagram of the gearbox against the input-shaft speed: #{ speeds: [from, to] (rad/s), modes (default 10), points (default 60), mesh_harmonics (default 2), shaft_harmonics (default 1), gyroscopic (default false), f_max (Hz), title }; mesh-order and shaft-order lines, crossings marked.",
-        |b: &mut Gearbox, m: Map| -> RResult<super::api_report::Campbell> {
-            let o = Opts::new("campbell", &m, &["speeds", "modes", "points", "mesh_harmonics", "shaft_harmonics", "gyroscopic", "f_max", "title", "width", "height"])?;
-            let Some(sp) = o.get("speeds") else {
-                return fail("campbell: option `speeds: [from, to]` (input-shaft speeds, rad/s) is required");
-            };
-            let sp = super::args::floats(sp, "campbell: speeds")?;
-            let (Some(&w0), Some(&w1)) = (sp.first(), sp.last()) else {
-                return fail("campbell: `speeds` must be [from, to] in rad/s");
-            };
-            let sys = b.system()?;
-            let n = o.get("modes").map(|v| count(v, "campbell: modes", 1)).transpose()?.unwrap_or(10);
-            let modal = modal::modes(&sys, &ModalParams::lowest(n)).map_err(|e| b.located(&e.to_string()))?;
-            let reference = b.spec.torques.first().and_then(|t| sys.shaft_index(&t.shaft)).unwrap_or(0);
-            let params = crate::solve::campbell::CampbellParams {
-                reference_shaft: reference,
-                speed_min: w0,
-                speed_max: w1,
-                points: o.get("points").map(|v| count(v, "campbell: points", 2)).transpose()?.unwrap_or(60),
-                mesh_harmonics: o.get("mesh_harmonics").map(|v| count(v, "campbell: mesh_harmonics", 0)).transpose()?.unwrap_or(2),
-                shaft_harmonics: o.get("shaft_harmonics").map(|v| count(v, "campbell: shaft_harmonics", 0)).transpose()?.unwrap_or(1),
-                gyroscopic: o.bool("gyroscopic")?.unwrap_or(false),
-            };
-            let c = crate::solve::campbell::campbell(&sys, &modal, &params).map_err(|e| b.located(&e.to_string()))?;
-            // One rendering and crossing path for every Campbell diagram: hand the data to `campbell(#{…})`.
-            let labels: Vec<String> = modal.modes.iter().filter(|md| !md.rigid).map(|md| {
-                // "shaft `output` torsion (99 %)" → "output torsion": short enough for a legend.
-                let short = md.label.split(" (").next().unwrap_or("").replace("shaft ", "").replace('`', "");
-                format!("{} Hz {short}", fmt_num(md.frequency))
-            }).collect();
-            let mut map = Map::new();
-            let arr = |v: &[f64]| -> Dynamic { Dynamic::from_array(v.iter().map(|x| Dynamic::from_float(*x)).collect()) };
-            map.insert("speeds".into(), arr(&c.speeds));
-            map.insert("frequencies".into(), Dynamic::from_array(c.frequencies.iter().map(|f| arr(f)).collect()));
-            map.insert("labels".into(), Dynamic::from_array(labels.into_iter().take(c.frequencies.len()).map(Dynamic::from).collect()));
-            let mut orders: Vec<f64> = c.lines.iter().map(|l| l.order.abs()).filter(|k| *k > 0.0).collect();
-            orders.sort_by(|a, b| a.total_cmp(b));
-            orders.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * b.abs());
-            map.insert("orders".into(), arr(&orders));
-            for k in ["f_max", "title", "width", "height"] {
-                if let Some(v) = o.get(k) {
-                    map.insert(k.into(), v.clone());
-                }
-            }
-            if !map.contains_key("title") {
-                map.insert("title".into(), Dynamic::from(format!("Campbell diagram against `{}` speed", sys.shafts[reference].name)));
-            }
-            super::api_report::campbell(&map)
-        });
     engine.register_fn("to_string", |m: &mut Modes| modes_summary(m));
     engine.register_fn("to_debug", |m: &mut Modes| modes_summary(m));
     engine.register_fn("to_string", |s: &mut Static| static_summary(s));

@@ -2,9 +2,8 @@
 //! #{ … })`. Argument conversion, crossings of straight order lines with mode lines, and HTML
 //! assembly; the pictures are [`crate::plot::heatmap`].
 //!
-//! Campbell crossings: on the speed grid ω_i every mode line f_m(ω) and order line k·ω/2π is
-//! piecewise linear, so their difference is too, and each sign change of it is a crossing found
-//! exactly by linear interpolation (a constant mode f crosses order k at ω = 2π·f/k, n = 60·f/k).
+//! Campbell crossings come from the engine's one search, `crate::solve::campbell::crossing_speeds`
+//! (exact on the piecewise-linear speed grid; a constant mode f crosses order k at n = 60·f/k).
 
 use super::api_order::OrderMapObj;
 use super::api_plot::{save_bytes, Plot};
@@ -41,30 +40,19 @@ pub struct Campbell {
     pub crossings: Arc<Vec<Crossing>>,
 }
 
-/// Crossings of mode lines `modes[m][i]` (Hz at speeds `w[i]` rad/s) with order lines k·ω/2π.
+/// Crossings of mode lines `modes[m][i]` (Hz at speeds `w[i]` rad/s) with order lines k·ω/2π
+/// (the search is `crate::solve::campbell::crossing_speeds`).
 pub fn crossings(w: &[f64], modes: &[Vec<f64>], orders: &[f64]) -> Vec<Crossing> {
     let mut out = Vec::new();
     for (mode, f) in modes.iter().enumerate() {
         for &order in orders {
-            let d: Vec<f64> = w
-                .iter()
-                .zip(f)
-                .map(|(w, f)| f - order * w / (2.0 * PI))
-                .collect();
-            let mut push = |speed: f64| {
+            for speed in crate::solve::campbell::crossing_speeds(w, f, order) {
                 out.push(Crossing {
                     mode,
                     order,
                     speed,
                     frequency: order * speed / (2.0 * PI),
-                })
-            };
-            for i in 0..d.len() {
-                if d[i] == 0.0 {
-                    push(w[i]);
-                } else if i + 1 < d.len() && d[i] * d[i + 1] < 0.0 {
-                    push(w[i] + (w[i + 1] - w[i]) * d[i] / (d[i] - d[i + 1]));
-                }
+                });
             }
         }
     }

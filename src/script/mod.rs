@@ -12,8 +12,10 @@ pub mod stdlib;
 
 mod api_box;
 mod api_box_results;
+mod api_box_runs;
 mod api_core;
 mod api_dyn;
+mod api_examples;
 mod api_gear;
 mod api_io;
 mod api_oned;
@@ -199,6 +201,8 @@ pub fn engine(ctx: &Ctx) -> Engine {
     api_oned::register(&mut engine, ctx);
     api_box::register(&mut engine, ctx);
     api_box_results::register(&mut engine, ctx);
+    api_box_runs::register(&mut engine, ctx);
+    api_examples::register(&mut engine);
     api_dyn::register(&mut engine, ctx);
     api_plot::register(&mut engine, ctx);
     api_signal::register(&mut engine, ctx);

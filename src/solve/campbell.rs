@@ -227,23 +227,15 @@ pub fn campbell(
             continue;
         }
         for (b, fr) in frequencies.iter().enumerate() {
-            for k in 0..np - 1 {
-                let d0 = fr[k] - l.order * speeds[k] / two_pi;
-                let d1 = fr[k + 1] - l.order * speeds[k + 1] / two_pi;
-                // a crossing in [speed_k, speed_k+1) (the last interval includes its end)
-                let last = k + 2 == np;
-                if (d0 == 0.0) || (d0 * d1 < 0.0) || (last && d1 == 0.0) {
-                    let t = if d0 == d1 { 0.0 } else { d0 / (d0 - d1) };
-                    let speed = speeds[k] + t * (speeds[k + 1] - speeds[k]);
-                    crossings.push(Crossing {
-                        speed,
-                        line: l.name.clone(),
-                        order: l.order,
-                        mode: b,
-                        label: elastic[b].label.clone(),
-                        frequency: l.order * speed / two_pi,
-                    });
-                }
+            for speed in crossing_speeds(&speeds, fr, l.order) {
+                crossings.push(Crossing {
+                    speed,
+                    line: l.name.clone(),
+                    order: l.order,
+                    mode: b,
+                    label: elastic[b].label.clone(),
+                    frequency: l.order * speed / two_pi,
+                });
             }
         }
     }
@@ -255,4 +247,56 @@ pub fn campbell(
         crossings,
         gyroscopic: p.gyroscopic,
     })
+}
+
+/// Speeds (rad/s) where a mode line f(ω) (Hz at the ascending speeds `speeds`) crosses the order
+/// line order·ω/2π: on the grid both are piecewise linear, so their difference is too, and each
+/// grid point where it is zero and each sign change between two points is one crossing, found
+/// exactly by linear interpolation (a constant mode f crosses order k at ω = 2π·f/k). This is
+/// the one crossing search of the crate (Campbell data and the script's Campbell diagram).
+pub fn crossing_speeds(speeds: &[f64], f: &[f64], order: f64) -> Vec<f64> {
+    let d: Vec<f64> = speeds
+        .iter()
+        .zip(f)
+        .map(|(w, f)| f - order * w / (2.0 * std::f64::consts::PI))
+        .collect();
+    let mut out = Vec::new();
+    for i in 0..d.len() {
+        if d[i] == 0.0 {
+            out.push(speeds[i]);
+        } else if i + 1 < d.len() && d[i] * d[i + 1] < 0.0 {
+            out.push(speeds[i] + (speeds[i + 1] - speeds[i]) * d[i] / (d[i] - d[i + 1]));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::crossing_speeds;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn a_constant_mode_crosses_an_order_line_at_the_closed_form_speed() {
+        // f = 100 Hz crosses order 2 at ω = 2π·f/2 = 314.159… rad/s (closed form); linear
+        // interpolation is exact for straight lines, so only rounding remains (1e-12).
+        let w = [0.0, 200.0, 400.0, 600.0];
+        let s = crossing_speeds(&w, &[100.0; 4], 2.0);
+        assert_eq!(s.len(), 1);
+        assert!((s[0] - 100.0 * PI).abs() < 1e-12 * s[0]);
+    }
+
+    #[test]
+    fn a_crossing_on_a_grid_point_counts_once_even_at_the_ends() {
+        // order 1 at 2π·50 rad/s: put that speed on the grid, first inside then at the end.
+        let w0 = 2.0 * PI * 50.0;
+        assert_eq!(
+            crossing_speeds(&[0.0, w0, 2.0 * w0], &[50.0; 3], 1.0),
+            vec![w0]
+        );
+        assert_eq!(crossing_speeds(&[0.0, w0], &[50.0; 2], 1.0), vec![w0]);
+        // a line that never reaches the mode gives none; a NaN frequency gives none
+        assert!(crossing_speeds(&[0.0, 1.0], &[50.0; 2], 1.0).is_empty());
+        assert!(crossing_speeds(&[0.0, 2.0 * w0], &[f64::NAN; 2], 1.0).is_empty());
+    }
 }

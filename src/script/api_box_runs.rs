@@ -1,0 +1,123 @@
+//! Analyses of a `gearbox` that lead to other script types: the STE with flexible shafts
+//! (`box.ste(pair, #{ shafts: "flexible" })`), the 1D model of its first mesh
+//! (`box.simulate_1d(sweep, #{ … })`) and its Campbell diagram (`box.campbell(#{ … })`). The
+//! engine does the work (`crate::model::Gearbox`, `crate::solve::campbell`); this file converts
+//! options.
+
+use super::api_box::Gearbox;
+use super::args::{count, engine_err, fail, Opts, RResult};
+use super::{def, Ctx};
+use crate::geometry::Pair;
+use crate::series::fmt_num;
+use crate::solve::modal::{self, ModalParams};
+use rhai::{Dynamic, Engine, Map, NativeCallContext};
+use std::sync::Arc;
+
+/// Register `ste`, `simulate_1d` and `campbell` on a gearbox.
+pub fn register(engine: &mut Engine, ctx: &Ctx) {
+    let c = Arc::clone(ctx);
+    def(engine, "ste", &["box: &mut gearbox", "pair: mesh", "opts: map", "ste"],
+        "The STE of a connected pair with #{ shafts: \"rigid\" | \"flexible\" (misalignment from the static deflection at this torque), torque (pinion, N·m), … pair.ste options }.",
+        move |nc: NativeCallContext, b: &mut Gearbox, p: Pair, m: Map| -> RResult<super::api_ste::Ste> {
+            let mut m = m;
+            let shafts = m.remove("shafts").map(|v| v.to_string()).unwrap_or_else(|| "flexible".into());
+            let torque = match m.get("torque") {
+                Some(t) => super::args::num(t, "ste: torque")?,
+                None => return fail("ste: option `torque` (pinion torque, N·m) is required"),
+            };
+            if shafts == "flexible" {
+                let sys = b.system()?;
+                let mesh = b.mesh_of(&p).map_err(engine_err)?;
+                let f = b.flexible_misalignment(&sys, mesh, torque).map_err(engine_err)?;
+                m.insert("misalignment".into(), Dynamic::from_float(f));
+                if !m.contains_key("label") {
+                    m.insert("label".into(), Dynamic::from(format!("flexible shafts, misalignment {} µm", fmt_num(f / 1e-6))));
+                }
+            } else if shafts != "rigid" {
+                return fail(format!("ste: shafts \"{shafts}\" is unknown; use \"rigid\" or \"flexible\""));
+            } else if !m.contains_key("label") {
+                m.insert("label".into(), Dynamic::from("rigid shafts"));
+            }
+            super::api_ste::compute(&nc, &c, &p, &m)
+        });
+    let c = Arc::clone(ctx);
+    def(engine, "simulate_1d", &["box: &mut gearbox", "sweep: sweep", "opts: map", "oned_results"],
+        "The paper's 1D model of the gearbox's first mesh, with the mounted gears' polar inertias: #{ stiffness (required), steps_per_mesh, … oned options }.",
+        move |nc: NativeCallContext, b: &mut Gearbox, sweep: crate::sweep::SpeedProfile, m: Map| -> RResult<super::api_oned::OnedRun> {
+            let Some(first) = b.connections.first() else {
+                return fail("simulate_1d: the gearbox has no mesh; connect a pair first");
+            };
+            let mut model_opts = m.clone();
+            let mut run_opts = Map::new();
+            for k in ["steps_per_mesh", "record", "every"] {
+                if let Some(v) = model_opts.remove(k) {
+                    run_opts.insert(k.into(), v);
+                }
+            }
+            let (i1, i2) = b.mesh_inertias(first.mesh);
+            if let (false, Some(i1)) = (model_opts.contains_key("inertia1"), i1) {
+                model_opts.insert("inertia1".into(), Dynamic::from_float(i1));
+            }
+            if let (false, Some(i2)) = (model_opts.contains_key("inertia2"), i2) {
+                model_opts.insert("inertia2".into(), Dynamic::from_float(i2));
+            }
+            if !model_opts.contains_key("torque") {
+                let t = b.input_torque();
+                if t != 0.0 {
+                    model_opts.insert("torque".into(), Dynamic::from_float(t));
+                }
+            }
+            let model = super::api_oned::model_of(&first.pair, &model_opts)?;
+            super::api_oned::run(&c, &nc, &model, &sweep, &run_opts)
+        });
+    def(engine, "campbell", &["box: &mut gearbox", "opts: map", "campbell"],
+        "Campbell diagram of the gearbox against the input-shaft speed: #{ speeds: [from, to] (rad/s), modes (default 10), points (default 60), mesh_harmonics (default 2), shaft_harmonics (default 1), gyroscopic (default false), f_max (Hz), title }; mesh-order and shaft-order lines, crossings marked.",
+        |b: &mut Gearbox, m: Map| -> RResult<super::api_report::Campbell> {
+            let o = Opts::new("campbell", &m, &["speeds", "modes", "points", "mesh_harmonics", "shaft_harmonics", "gyroscopic", "f_max", "title", "width", "height"])?;
+            let Some(sp) = o.get("speeds") else {
+                return fail("campbell: option `speeds: [from, to]` (input-shaft speeds, rad/s) is required");
+            };
+            let sp = super::args::floats(sp, "campbell: speeds")?;
+            let (Some(&w0), Some(&w1)) = (sp.first(), sp.last()) else {
+                return fail("campbell: `speeds` must be [from, to] in rad/s");
+            };
+            let sys = b.system()?;
+            let n = o.get("modes").map(|v| count(v, "campbell: modes", 1)).transpose()?.unwrap_or(10);
+            let modal = modal::modes(&sys, &ModalParams::lowest(n)).map_err(|e| b.located(&e.to_string()))?;
+            let reference = b.input_shaft(&sys);
+            let params = crate::solve::campbell::CampbellParams {
+                reference_shaft: reference,
+                speed_min: w0,
+                speed_max: w1,
+                points: o.get("points").map(|v| count(v, "campbell: points", 2)).transpose()?.unwrap_or(60),
+                mesh_harmonics: o.get("mesh_harmonics").map(|v| count(v, "campbell: mesh_harmonics", 0)).transpose()?.unwrap_or(2),
+                shaft_harmonics: o.get("shaft_harmonics").map(|v| count(v, "campbell: shaft_harmonics", 0)).transpose()?.unwrap_or(1),
+                gyroscopic: o.bool("gyroscopic")?.unwrap_or(false),
+            };
+            let c = crate::solve::campbell::campbell(&sys, &modal, &params).map_err(|e| b.located(&e.to_string()))?;
+            // One rendering and crossing path for every Campbell diagram: hand the data to `campbell(#{…})`.
+            let labels: Vec<String> = modal.modes.iter().filter(|md| !md.rigid).map(|md| {
+                // "shaft `output` torsion (99 %)" → "output torsion": short enough for a legend.
+                let short = md.label.split(" (").next().unwrap_or("").replace("shaft ", "").replace('`', "");
+                format!("{} Hz {short}", fmt_num(md.frequency))
+            }).collect();
+            let mut map = Map::new();
+            let arr = |v: &[f64]| -> Dynamic { Dynamic::from_array(v.iter().map(|x| Dynamic::from_float(*x)).collect()) };
+            map.insert("speeds".into(), arr(&c.speeds));
+            map.insert("frequencies".into(), Dynamic::from_array(c.frequencies.iter().map(|f| arr(f)).collect()));
+            map.insert("labels".into(), Dynamic::from_array(labels.into_iter().take(c.frequencies.len()).map(Dynamic::from).collect()));
+            let mut orders: Vec<f64> = c.lines.iter().map(|l| l.order.abs()).filter(|k| *k > 0.0).collect();
+            orders.sort_by(|a, b| a.total_cmp(b));
+            orders.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * b.abs());
+            map.insert("orders".into(), arr(&orders));
+            for k in ["f_max", "title", "width", "height"] {
+                if let Some(v) = o.get(k) {
+                    map.insert(k.into(), v.clone());
+                }
+            }
+            if !map.contains_key("title") {
+                map.insert("title".into(), Dynamic::from(format!("Campbell diagram against `{}` speed", sys.shafts[reference].name)));
+            }
+            super::api_report::campbell(&map)
+        });
+}
