@@ -136,6 +136,17 @@ impl Series {
             .map_or(f64::NAN, |(i, _)| self.x[i])
     }
 
+    /// Index and value of the largest finite sample (unit of y; the last one on ties); `None`
+    /// when no sample is finite.
+    pub fn peak(&self) -> Option<(usize, f64)> {
+        self.y
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.is_finite())
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(i, v)| (i, *v))
+    }
+
     /// The samples whose abscissa lies in [a, b] (unit of x), in their original order.
     pub fn slice_x(&self, a: f64, b: f64) -> Series {
         let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
@@ -210,6 +221,21 @@ pub fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn peak_skips_non_finite_samples() {
+        // Hand-checked: the infinity and the NaN are skipped, 3.0 at index 3 is the largest finite.
+        let s = Series::time(
+            "s",
+            "N",
+            vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+            vec![1.0, f64::INFINITY, f64::NAN, 3.0, -2.0, 2.5],
+        )
+        .unwrap();
+        assert_eq!(s.peak(), Some((3, 3.0)));
+        let none = Series::time("s", "N", vec![0.0, 1.0], vec![f64::NAN, f64::INFINITY]).unwrap();
+        assert_eq!(none.peak(), None);
+    }
 
     #[test]
     fn rms_of_a_sampled_sine_is_amplitude_over_root_two() {

@@ -150,6 +150,17 @@ fn pair_from(pinion: &Gear, wheel: &Gear, map: &Map) -> RResult<Pair> {
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<Gear>("gear");
     engine.register_type_with_name::<Pair>("mesh");
+    register_constructors(engine, ctx);
+    register_gear_properties(engine);
+    register_mesh_properties(engine);
+    engine.register_fn("to_string", |g: &mut Gear| gear_summary(g));
+    engine.register_fn("to_debug", |g: &mut Gear| gear_summary(g));
+    engine.register_fn("to_string", |p: &mut Pair| pair_summary(p));
+    engine.register_fn("to_debug", |p: &mut Pair| pair_summary(p));
+}
+
+/// `gear(#{ … })` and `mesh(pinion, wheel[, #{ … }])`.
+fn register_constructors(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "gear", &["opts: map", "gear"],
         "An external involute gear: #{ teeth, module (normal, m), pressure_angle (rad, default 20°), helix_angle (rad, + right hand), face_width (m), rack (\"A\"–\"D\" or #{ addendum, dedendum, tip_radius } × m_n), shift (–), bore (diameter, m), material, name }.",
@@ -179,6 +190,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             });
         }
     }
+}
+
+/// The `gear` object's properties (geometry in m and rad, blank mass and inertia).
+fn register_gear_properties(engine: &mut Engine) {
     getter(
         engine,
         "gear",
@@ -198,126 +213,6 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     getter(
         engine,
         "gear",
-        "module",
-        "number",
-        "Normal module m_n (m).",
-        |g: &mut Gear| g.spec.normal_module,
-    );
-    getter(
-        engine,
-        "gear",
-        "helix_angle",
-        "number",
-        "Helix angle β (rad), + right hand.",
-        |g: &mut Gear| g.spec.helix_angle,
-    );
-    getter(
-        engine,
-        "gear",
-        "face_width",
-        "number",
-        "Face width b (m).",
-        |g: &mut Gear| g.spec.face_width,
-    );
-    getter(
-        engine,
-        "gear",
-        "pitch_radius",
-        "number",
-        "Reference (pitch) radius r (m).",
-        |g: &mut Gear| g.pitch_radius,
-    );
-    getter(
-        engine,
-        "gear",
-        "base_radius",
-        "number",
-        "Base radius r_b (m).",
-        |g: &mut Gear| g.base_radius,
-    );
-    getter(
-        engine,
-        "gear",
-        "tip_radius",
-        "number",
-        "Tip radius r_a (m).",
-        |g: &mut Gear| g.tip_radius,
-    );
-    getter(
-        engine,
-        "gear",
-        "root_radius",
-        "number",
-        "Root radius r_f (m).",
-        |g: &mut Gear| g.root_radius,
-    );
-    getter(
-        engine,
-        "gear",
-        "form_radius",
-        "number",
-        "Form radius r_F, start of the involute (m).",
-        |g: &mut Gear| g.form_radius,
-    );
-    getter(
-        engine,
-        "gear",
-        "transverse_module",
-        "number",
-        "Transverse module m_t (m).",
-        |g: &mut Gear| g.transverse_module,
-    );
-    getter(
-        engine,
-        "gear",
-        "transverse_pressure_angle",
-        "number",
-        "Transverse pressure angle α_t (rad).",
-        |g: &mut Gear| g.transverse_pressure_angle,
-    );
-    getter(
-        engine,
-        "gear",
-        "base_helix_angle",
-        "number",
-        "Base helix angle β_b (rad), signed.",
-        |g: &mut Gear| g.base_helix_angle,
-    );
-    getter(
-        engine,
-        "gear",
-        "base_pitch",
-        "number",
-        "Transverse base pitch p_bt (m).",
-        |g: &mut Gear| g.base_pitch,
-    );
-    getter(
-        engine,
-        "gear",
-        "mass",
-        "number",
-        "Blank mass: solid disk of pitch diameter less the bore (kg).",
-        |g: &mut Gear| g.blank_mass(),
-    );
-    getter(
-        engine,
-        "gear",
-        "polar_inertia",
-        "number",
-        "Blank polar moment of inertia I_p (kg·m²).",
-        |g: &mut Gear| g.polar_inertia(),
-    );
-    getter(
-        engine,
-        "gear",
-        "diametral_inertia",
-        "number",
-        "Blank diametral moment of inertia I_d (kg·m²).",
-        |g: &mut Gear| g.diametral_inertia(),
-    );
-    getter(
-        engine,
-        "gear",
         "warnings",
         "array",
         "Warnings about this gear (undercut, pointed tip).",
@@ -328,7 +223,32 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
                 .collect()
         },
     );
+    #[rustfmt::skip]
+    let numbers: [(&str, &str, fn(&mut Gear) -> f64); 15] = [
+        ("module", "Normal module m_n (m).", |g| g.spec.normal_module),
+        ("helix_angle", "Helix angle β (rad), + right hand.", |g| g.spec.helix_angle),
+        ("face_width", "Face width b (m).", |g| g.spec.face_width),
+        ("pitch_radius", "Reference (pitch) radius r (m).", |g| g.pitch_radius),
+        ("base_radius", "Base radius r_b (m).", |g| g.base_radius),
+        ("tip_radius", "Tip radius r_a (m).", |g| g.tip_radius),
+        ("root_radius", "Root radius r_f (m).", |g| g.root_radius),
+        ("form_radius", "Form radius r_F, start of the involute (m).", |g| g.form_radius),
+        ("transverse_module", "Transverse module m_t (m).", |g| g.transverse_module),
+        ("transverse_pressure_angle", "Transverse pressure angle α_t (rad).", |g| g.transverse_pressure_angle),
+        ("base_helix_angle", "Base helix angle β_b (rad), signed.", |g| g.base_helix_angle),
+        ("base_pitch", "Transverse base pitch p_bt (m).", |g| g.base_pitch),
+        ("mass", "Blank mass: solid disk of pitch diameter less the bore (kg).", |g| g.blank_mass()),
+        ("polar_inertia", "Blank polar moment of inertia I_p (kg·m²).", |g| g.polar_inertia()),
+        ("diametral_inertia", "Blank diametral moment of inertia I_d (kg·m²).", |g| g.diametral_inertia()),
+    ];
+    for (name, doc, f) in numbers {
+        getter(engine, "gear", name, "number", doc, f);
+    }
+}
 
+/// The `mesh` object's properties (contact ratios, centre distance, line of action) and
+/// `mesh_frequency`.
+fn register_mesh_properties(engine: &mut Engine) {
     getter(
         engine,
         "mesh",
@@ -345,126 +265,27 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "The driven gear.",
         |p: &mut Pair| p.wheel.clone(),
     );
-    getter(
-        engine,
-        "mesh",
-        "contact_ratio",
-        "number",
-        "Transverse contact ratio ε_α (–).",
-        |p: &mut Pair| p.contact_ratio,
-    );
-    getter(
-        engine,
-        "mesh",
-        "overlap_ratio",
-        "number",
-        "Overlap ratio ε_β (–).",
-        |p: &mut Pair| p.overlap_ratio,
-    );
-    getter(
-        engine,
-        "mesh",
-        "total_contact_ratio",
-        "number",
-        "Total contact ratio ε_γ = ε_α + ε_β (–).",
-        |p: &mut Pair| p.total_contact_ratio,
-    );
-    getter(
-        engine,
-        "mesh",
-        "center_distance",
-        "number",
-        "Centre distance a (m).",
-        |p: &mut Pair| p.center_distance,
-    );
-    getter(
-        engine,
-        "mesh",
-        "working_pressure_angle",
-        "number",
-        "Transverse working pressure angle α_wt (rad).",
-        |p: &mut Pair| p.working_pressure_angle,
-    );
-    getter(
-        engine,
-        "mesh",
-        "base_helix_angle",
-        "number",
-        "Base helix angle β_b of the pinion (rad), signed.",
-        |p: &mut Pair| p.base_helix_angle,
-    );
-    getter(
-        engine,
-        "mesh",
-        "path_of_contact",
-        "number",
-        "Length of the path of contact g_α (m).",
-        |p: &mut Pair| p.path_of_contact,
-    );
-    getter(
-        engine,
-        "mesh",
-        "contact_start",
-        "number",
-        "Start of contact A as pinion roll length ℓ1 from its tangency point T1 (m).",
-        |p: &mut Pair| p.contact_start,
-    );
-    getter(
-        engine,
-        "mesh",
-        "contact_end",
-        "number",
-        "End of contact E as pinion roll length ℓ1 (m).",
-        |p: &mut Pair| p.contact_end,
-    );
-    getter(
-        engine,
-        "mesh",
-        "line_of_action",
-        "number",
-        "Length T1T2 of the transverse line of action between tangency points (m).",
-        |p: &mut Pair| p.line_of_action,
-    );
-    getter(
-        engine,
-        "mesh",
-        "base_pitch",
-        "number",
-        "Transverse base pitch p_bt (m).",
-        |p: &mut Pair| p.base_pitch,
-    );
-    getter(
-        engine,
-        "mesh",
-        "ratio",
-        "number",
-        "Gear ratio u = z2/z1 (–).",
-        |p: &mut Pair| p.ratio,
-    );
-    getter(
-        engine,
-        "mesh",
-        "backlash",
-        "number",
-        "Backlash along the transverse line of action (m).",
-        |p: &mut Pair| p.backlash,
-    );
-    getter(
-        engine,
-        "mesh",
-        "face_width",
-        "number",
-        "Common face width (m).",
-        |p: &mut Pair| p.face_width,
-    );
-    getter(
-        engine,
-        "mesh",
-        "mesh_period",
-        "number",
-        "Mesh period as a pinion rotation, 2π/z1 (rad).",
-        |p: &mut Pair| p.mesh_period_angle(),
-    );
+    #[rustfmt::skip]
+    let numbers: [(&str, &str, fn(&mut Pair) -> f64); 15] = [
+        ("contact_ratio", "Transverse contact ratio ε_α (–).", |p| p.contact_ratio),
+        ("overlap_ratio", "Overlap ratio ε_β (–).", |p| p.overlap_ratio),
+        ("total_contact_ratio", "Total contact ratio ε_γ = ε_α + ε_β (–).", |p| p.total_contact_ratio),
+        ("center_distance", "Centre distance a (m).", |p| p.center_distance),
+        ("working_pressure_angle", "Transverse working pressure angle α_wt (rad).", |p| p.working_pressure_angle),
+        ("base_helix_angle", "Base helix angle β_b of the pinion (rad), signed.", |p| p.base_helix_angle),
+        ("path_of_contact", "Length of the path of contact g_α (m).", |p| p.path_of_contact),
+        ("contact_start", "Start of contact A as pinion roll length ℓ1 from its tangency point T1 (m).", |p| p.contact_start),
+        ("contact_end", "End of contact E as pinion roll length ℓ1 (m).", |p| p.contact_end),
+        ("line_of_action", "Length T1T2 of the transverse line of action between tangency points (m).", |p| p.line_of_action),
+        ("base_pitch", "Transverse base pitch p_bt (m).", |p| p.base_pitch),
+        ("ratio", "Gear ratio u = z2/z1 (–).", |p| p.ratio),
+        ("backlash", "Backlash along the transverse line of action (m).", |p| p.backlash),
+        ("face_width", "Common face width (m).", |p| p.face_width),
+        ("mesh_period", "Mesh period as a pinion rotation, 2π/z1 (rad).", |p| p.mesh_period_angle()),
+    ];
+    for (name, doc, f) in numbers {
+        getter(engine, "mesh", name, "number", doc, f);
+    }
     def(
         engine,
         "mesh_frequency",
@@ -474,8 +295,4 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             Ok(p.mesh_frequency(num(&speed, "mesh_frequency: speed")?))
         },
     );
-    engine.register_fn("to_string", |g: &mut Gear| gear_summary(g));
-    engine.register_fn("to_debug", |g: &mut Gear| gear_summary(g));
-    engine.register_fn("to_string", |p: &mut Pair| pair_summary(p));
-    engine.register_fn("to_debug", |p: &mut Pair| pair_summary(p));
 }

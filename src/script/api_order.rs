@@ -271,12 +271,25 @@ fn against_rpm(s: &Series, speed: Option<&Series>) -> RResult<Series> {
 }
 
 /// Register the order-analysis functions and types.
+/// Register the order-analysis functions and types.
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<OrderMapObj>("order_map");
     engine.register_type_with_name::<Env>("envelope");
+    register_order_tracks(engine);
+    register_order_maps(engine, ctx);
+    register_envelopes(engine, ctx);
+    register_synthetic(engine);
+}
+
+/// `order_track(signal, #{ … })`.
+fn register_order_tracks(engine: &mut Engine) {
     def(engine, "order_track", &["signal: series", "opts: map", "array"],
         "Amplitude of each order against shaft speed (angle-domain, exact orders): an array of series over speed (rad/s), or time (s) with x: \"time\". #{ orders (required, multiples of the shaft speed), speed (rad/s series or number) | angle (rad series) | phase (mesh cycles series) + teeth, revolutions (block length, default 8), overlap (default 0.5), window, kind \"amplitude\"|\"rms\"|\"power\", db, remove_mean }.",
         |s: Series, map: Map| tracks(&s, &map));
+}
+
+/// `order_map(signal, #{ … })`, its picture, properties and `at_order`.
+fn register_order_maps(engine: &mut Engine, ctx: &Ctx) {
     def(engine, "order_map", &["signal: series", "opts: map", "order_map"],
         "Every order of every block (speed × order) by angle-domain resampling: #{ speed | angle | phase + teeth, max_order, revolutions (default 8, resolution 1/revolutions), overlap, samples_per_rev, window, kind, db, title, width, height, range, span, levels }; .save(\"x.svg\").",
         |s: Series, map: Map| map_of(&s, &map));
@@ -291,30 +304,15 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "The order map picture as SVG text.",
         |m: &mut OrderMapObj| m.svg(),
     );
-    getter(
-        engine,
-        "order_map",
-        "blocks",
-        "int",
-        "Number of blocks (speeds).",
-        |m: &mut OrderMapObj| m.map.speed.len() as INT,
-    );
-    getter(
-        engine,
-        "order_map",
-        "revolutions",
-        "int",
-        "Block length (revolutions); the order resolution is 1/revolutions.",
-        |m: &mut OrderMapObj| m.map.revolutions as INT,
-    );
-    getter(
-        engine,
-        "order_map",
-        "samples_per_rev",
-        "int",
-        "Angle-domain samples per revolution used.",
-        |m: &mut OrderMapObj| m.map.samples_per_rev as INT,
-    );
+    #[rustfmt::skip]
+    let counts: [(&str, &str, fn(&mut OrderMapObj) -> INT); 3] = [
+        ("blocks", "Number of blocks (speeds).", |m| m.map.speed.len() as INT),
+        ("revolutions", "Block length (revolutions); the order resolution is 1/revolutions.", |m| m.map.revolutions as INT),
+        ("samples_per_rev", "Angle-domain samples per revolution used.", |m| m.map.samples_per_rev as INT),
+    ];
+    for (name, doc, f) in counts {
+        getter(engine, "order_map", name, "int", doc, f);
+    }
     def(
         engine,
         "at_order",
@@ -349,37 +347,22 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         format!("order map of `{}`: {} blocks × {} orders (to {}), {}-revolution blocks, {} samples/rev ({}); save it with .save(\"name.svg\")",
             m.map.name, m.map.speed.len(), m.map.order.len(), fmt_num(m.map.order.last().copied().unwrap_or(0.0)), m.map.revolutions, m.map.samples_per_rev, m.map.unit)
     });
+}
 
+/// `envelope(signal, #{ … })` and the per-cycle statistics, `dynamic_factor`, `to_csv`.
+fn register_envelopes(engine: &mut Engine, ctx: &Ctx) {
     def(engine, "envelope", &["signal: series", "opts: map", "envelope"],
         "Max, min, mean and RMS per mesh cycle or revolution against speed: #{ speed (rad/s series or number) | angle (rad series) | phase (mesh cycles series) + teeth, cycles_per_rev (default teeth = mesh cycles, else 1 = revolutions) }.",
         |s: Series, map: Map| envelope_of(&s, &map));
-    for (name, stat, doc) in [
-        (
-            "max",
-            Statistic::Max,
-            "Largest sample per cycle (unit of the signal over speed in rad/s).",
-        ),
-        (
-            "min",
-            Statistic::Min,
-            "Smallest sample per cycle (unit of the signal over speed in rad/s).",
-        ),
-        (
-            "mean",
-            Statistic::Mean,
-            "Mean per cycle (unit of the signal over speed in rad/s).",
-        ),
-        (
-            "rms",
-            Statistic::Rms,
-            "RMS per cycle (unit of the signal over speed in rad/s).",
-        ),
-        (
-            "ptp",
-            Statistic::PeakToPeak,
-            "Max − min per cycle (unit of the signal over speed in rad/s).",
-        ),
-    ] {
+    #[rustfmt::skip]
+    let stats = [
+        ("max", Statistic::Max, "Largest sample per cycle (unit of the signal over speed in rad/s)."),
+        ("min", Statistic::Min, "Smallest sample per cycle (unit of the signal over speed in rad/s)."),
+        ("mean", Statistic::Mean, "Mean per cycle (unit of the signal over speed in rad/s)."),
+        ("rms", Statistic::Rms, "RMS per cycle (unit of the signal over speed in rad/s)."),
+        ("ptp", Statistic::PeakToPeak, "Max − min per cycle (unit of the signal over speed in rad/s)."),
+    ];
+    for (name, stat, doc) in stats {
         getter(
             engine,
             "envelope",
@@ -435,6 +418,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             fmt_num(e.0.max.iter().copied().fold(f64::NAN, f64::max)),
             fmt_num(e.0.rms.iter().copied().fold(f64::NAN, f64::min)), fmt_num(e.0.rms.iter().copied().fold(f64::NAN, f64::max)), u = e.0.unit)
     });
+}
+
+/// `order_signal(speed, #{ … })` and `against_rpm` for display.
+fn register_synthetic(engine: &mut Engine) {
     def(engine, "order_signal", &["speed: series", "opts: map", "series"],
         "A synthetic test signal phase-locked to a shaft: offset + Σ a·sin(order·θ(t) + phase), θ the integral of the speed series (rad/s over s), sampled uniformly over its span. #{ sample_rate (Hz, required), orders, amplitudes (unit), phases (rad), offset, name, unit }.",
         |speed: Series, map: Map| synth(&speed, &map));

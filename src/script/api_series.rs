@@ -117,6 +117,17 @@ fn combine(a: &Series, b: &Dynamic, op: &str, f: fn(f64, f64) -> f64) -> RResult
 /// Register the series type and its functions.
 pub fn register(engine: &mut Engine, _ctx: &Ctx) {
     engine.register_type_with_name::<Series>("series");
+    register_constructors(engine);
+    register_properties(engine);
+    register_statistics(engine);
+    register_transforms(engine);
+    register_operators(engine);
+    engine.register_fn("to_string", |s: &mut Series| summary(s));
+    engine.register_fn("to_debug", |s: &mut Series| summary(s));
+}
+
+/// `series(x, y[, opts])` and `linspace(a, b, n)`.
+fn register_constructors(engine: &mut Engine) {
     def(
         engine,
         "series",
@@ -146,6 +157,10 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             )
         },
     );
+}
+
+/// `s.len`, `s.name`, `s.unit`, `s.x`.
+fn register_properties(engine: &mut Engine) {
     getter(
         engine,
         "series",
@@ -183,6 +198,10 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             ..s.clone()
         },
     );
+}
+
+/// `s.len()`, `max`, `min`, `mean`, `rms`, `ptp`, `x_at_max`, `x_at_min` (unit of the series or of x).
+fn register_statistics(engine: &mut Engine) {
     def(
         engine,
         "len",
@@ -190,55 +209,23 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
         "Number of samples.",
         |s: &mut Series| s.len() as INT,
     );
-    def(
-        engine,
-        "max",
-        &["s: &mut series", "number"],
-        "Largest sample (unit of the series).",
-        |s: &mut Series| s.max(),
-    );
-    def(
-        engine,
-        "min",
-        &["s: &mut series", "number"],
-        "Smallest sample (unit of the series).",
-        |s: &mut Series| s.min(),
-    );
-    def(
-        engine,
-        "mean",
-        &["s: &mut series", "number"],
-        "Mean of the samples (unit of the series).",
-        |s: &mut Series| s.mean(),
-    );
-    def(
-        engine,
-        "rms",
-        &["s: &mut series", "number"],
-        "Root mean square of the samples (unit of the series).",
-        |s: &mut Series| s.rms(),
-    );
-    def(
-        engine,
-        "ptp",
-        &["s: &mut series", "number"],
-        "Peak to peak, max − min (unit of the series).",
-        |s: &mut Series| s.ptp(),
-    );
-    def(
-        engine,
-        "x_at_max",
-        &["s: &mut series", "number"],
-        "Abscissa of the largest sample (unit of x), e.g. the speed of a resonance peak.",
-        |s: &mut Series| s.x_at_max(),
-    );
-    def(
-        engine,
-        "x_at_min",
-        &["s: &mut series", "number"],
-        "Abscissa of the smallest sample (unit of x).",
-        |s: &mut Series| s.x_at_min(),
-    );
+    #[rustfmt::skip]
+    let stats: [(&str, &str, fn(&mut Series) -> f64); 7] = [
+        ("max", "Largest sample (unit of the series).", |s| s.max()),
+        ("min", "Smallest sample (unit of the series).", |s| s.min()),
+        ("mean", "Mean of the samples (unit of the series).", |s| s.mean()),
+        ("rms", "Root mean square of the samples (unit of the series).", |s| s.rms()),
+        ("ptp", "Peak to peak, max − min (unit of the series).", |s| s.ptp()),
+        ("x_at_max", "Abscissa of the largest sample (unit of x), e.g. the speed of a resonance peak.", |s| s.x_at_max()),
+        ("x_at_min", "Abscissa of the smallest sample (unit of x).", |s| s.x_at_min()),
+    ];
+    for (name, doc, f) in stats {
+        def(engine, name, &["s: &mut series", "number"], doc, f);
+    }
+}
+
+/// `slice_x`, `abs`, `to_array`, `rename`, `map` and the indexer `s[i]`.
+fn register_transforms(engine: &mut Engine) {
     def(
         engine,
         "slice_x",
@@ -295,6 +282,10 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
         }
         Ok(s.y[j as usize])
     });
+}
+
+/// Arithmetic between series and numbers (`+ - * /`, unary `-`).
+fn register_operators(engine: &mut Engine) {
     for (op, name, f) in [
         ("+", "add", (|a, b| a + b) as fn(f64, f64) -> f64),
         ("-", "subtract", |a, b| a - b),
@@ -314,6 +305,4 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
     engine.register_fn("-", |a: &mut Series| {
         a.map_y(&a.name.clone(), &a.unit.clone(), |v| -v)
     });
-    engine.register_fn("to_string", |s: &mut Series| summary(s));
-    engine.register_fn("to_debug", |s: &mut Series| summary(s));
 }

@@ -328,6 +328,15 @@ fn waterfall(v: &Dynamic, map: &Map) -> RResult<Waterfall> {
 /// Register the signal-analysis functions and types.
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<Spectro>("spectrogram");
+    register_spectrograms(engine, ctx);
+    register_spectrogram_properties(engine);
+    register_spectrogram_results(engine);
+    register_spectra(engine);
+    register_waterfalls(engine, ctx);
+}
+
+/// `spectrogram(signal[, opts])`, its picture (`save`, `to_svg`) and summary.
+fn register_spectrograms(engine: &mut Engine, ctx: &Ctx) {
     def(engine, "spectrogram", &["signal: series", "opts: map", "spectrogram"],
         "Short-time FFT of a time series: #{ window \"hann\"|\"rectangular\"|\"hamming\"|\"blackman\"|\"flat_top\", length (samples, default 4096 or the largest power of two in the series) | frame (s), overlap (0–0.95, default 0.5), f_max (Hz), kind \"amplitude\"|\"rms\"|\"power\"|\"psd\", db (true = re 1 unit, or the reference), speed (rad/s series or number), orders ([multiples of shaft speed] drawn as lines \"28×\"), x \"time\"|\"speed\" (default speed with a speed series), title, width, height (px), range [lo, hi], span (dB shown below the peak), levels }.",
         |s: Series, map: Map| -> RResult<Spectro> {
@@ -348,54 +357,33 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "The spectrogram picture as SVG text.",
         |s: &mut Spectro| s.svg(),
     );
-    getter(
-        engine,
-        "spectrogram",
-        "frames",
-        "int",
-        "Number of frames.",
-        |s: &mut Spectro| s.sg.frames() as INT,
-    );
-    getter(
-        engine,
-        "spectrogram",
-        "bins",
-        "int",
-        "Number of frequency bins kept.",
-        |s: &mut Spectro| s.sg.bins() as INT,
-    );
-    getter(
-        engine,
-        "spectrogram",
-        "resolution",
-        "number",
-        "Bin width (Hz).",
-        |s: &mut Spectro| s.sg.resolution(),
-    );
-    getter(
-        engine,
-        "spectrogram",
-        "frame_length",
-        "int",
-        "Frame length (samples).",
-        |s: &mut Spectro| s.sg.frame_length as INT,
-    );
-    getter(
-        engine,
-        "spectrogram",
-        "hop",
-        "int",
-        "Hop between frames (samples).",
-        |s: &mut Spectro| s.sg.hop as INT,
-    );
-    getter(
-        engine,
-        "spectrogram",
-        "sample_rate",
-        "number",
-        "Sample rate of the analysed series (Hz).",
-        |s: &mut Spectro| s.sg.sample_rate,
-    );
+    engine.register_fn("to_string", |s: &mut Spectro| {
+        format!("spectrogram of `{}`: {} frames × {} bins, {} Hz per bin, {}-sample {} frames, hop {} ({}); save it with .save(\"name.svg\")",
+            s.sg.name, s.sg.frames(), s.sg.bins(), fmt_num(s.sg.resolution()), s.sg.frame_length, s.sg.window.name(), s.sg.hop, s.sg.unit)
+    });
+}
+
+/// The spectrogram's properties: frames, bins, resolution (Hz), frame length, hop, sample rate
+/// (Hz), unit, speed (rad/s).
+fn register_spectrogram_properties(engine: &mut Engine) {
+    #[rustfmt::skip]
+    let counts: [(&str, &str, fn(&mut Spectro) -> INT); 4] = [
+        ("frames", "Number of frames.", |s| s.sg.frames() as INT),
+        ("bins", "Number of frequency bins kept.", |s| s.sg.bins() as INT),
+        ("frame_length", "Frame length (samples).", |s| s.sg.frame_length as INT),
+        ("hop", "Hop between frames (samples).", |s| s.sg.hop as INT),
+    ];
+    for (name, doc, f) in counts {
+        getter(engine, "spectrogram", name, "int", doc, f);
+    }
+    #[rustfmt::skip]
+    let numbers: [(&str, &str, fn(&mut Spectro) -> f64); 2] = [
+        ("resolution", "Bin width (Hz).", |s| s.sg.resolution()),
+        ("sample_rate", "Sample rate of the analysed series (Hz).", |s| s.sg.sample_rate),
+    ];
+    for (name, doc, f) in numbers {
+        getter(engine, "spectrogram", name, "number", doc, f);
+    }
     getter(
         engine,
         "spectrogram",
@@ -420,6 +408,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             series_of("speed", "rad/s", "time", "s", t, w)
         },
     );
+}
+
+/// `sg.ridge()` and `sg.frame(i)`.
+fn register_spectrogram_results(engine: &mut Engine) {
     def(
         engine,
         "ridge",
@@ -447,11 +439,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             let t = s.sg.time[j as usize];
             Ok(series_of(&format!("{} at {} s", s.sg.name, fmt_num(t)), &s.sg.unit, "frequency", "Hz", &s.sg.frequency, s.sg.frame(j as usize).to_vec()))
         });
-    engine.register_fn("to_string", |s: &mut Spectro| {
-        format!("spectrogram of `{}`: {} frames × {} bins, {} Hz per bin, {}-sample {} frames, hop {} ({}); save it with .save(\"name.svg\")",
-            s.sg.name, s.sg.frames(), s.sg.bins(), fmt_num(s.sg.resolution()), s.sg.frame_length, s.sg.window.name(), s.sg.hop, s.sg.unit)
-    });
+}
 
+/// `spectrum(signal[, opts])` and `peak(series)`.
+fn register_spectra(engine: &mut Engine) {
     def(engine, "spectrum", &["signal: series", "opts: map", "series"],
         "One-sided FFT spectrum of a stretch of a time series, over frequency (Hz): #{ window (default \"hann\"; \"flat_top\" reads amplitudes within 0.1 % anywhere in a bin), kind \"amplitude\"|\"rms\"|\"power\"|\"psd\", start, end (s), db (true = re 1 unit, or the reference), f_max (Hz), remove_mean }.",
         |s: Series, map: Map| spectrum_of(&s, &map));
@@ -465,15 +456,19 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     def(engine, "peak", &["s: series", "map"],
         "The largest sample of a series and where it is: #{ x (unit of x, e.g. Hz for a spectrum), y (unit of the series), index }.",
         |s: Series| -> RResult<Map> {
-            let Some((i, y)) = s.y.iter().enumerate().filter(|(_, v)| v.is_finite()).max_by(|a, b| a.1.total_cmp(b.1)) else {
+            let Some((i, y)) = s.peak() else {
                 return fail(format!("peak: series `{}` has no finite sample", s.name));
             };
             let mut m = Map::new();
             m.insert("x".into(), Dynamic::from_float(s.x[i]));
-            m.insert("y".into(), Dynamic::from_float(*y));
+            m.insert("y".into(), Dynamic::from_float(y));
             m.insert("index".into(), Dynamic::from_int(i as INT));
             Ok(m)
         });
+}
+
+/// `waterfall(data[, opts])`, its `save`, `to_svg` and summary.
+fn register_waterfalls(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<Waterfall>("waterfall");
     def(engine, "waterfall", &["data: series | spectrogram", "opts: map", "waterfall"],
         "Spectra stacked front to back, an alternative to the heatmap: from a spectrogram, or a series with the spectrogram options; #{ title, width, height (px), max_traces (default 40), range [lo, hi], span }.",

@@ -1,13 +1,13 @@
-//! STE and mesh stiffness bindings: `pair.ste(#{ … })`, `pair.ste_table(#{ … })`,
-//! `ste_table("file.csv", #{ … })` and `pair.iso6336()`.
+//! STE and mesh stiffness bindings: `pair.ste(#{ … })` (the `ste` object, its plots and CSV)
+//! and `pair.iso6336()`; the `ste_table` bindings are in `api_ste_table.rs`.
 
 use super::args::{count, engine_err, fail, floats, type_of, Opts, RResult};
 use super::{def, getter, warn_call, Ctx};
-use crate::geometry::{Gear, Pair};
+use crate::geometry::Pair;
 use crate::series::{fmt_num, Series};
 use crate::stiffness::{
-    self, AngleUnit, Convention, FlankModification, ImportOptions, Iso6336Options, LengthUnit,
-    Modifications, ReliefShape, ReliefStart, SteOptions, SteResult, SteTable, TipRelief,
+    self, Convention, FlankModification, Iso6336Options, Modifications, ReliefShape, ReliefStart,
+    SteOptions, SteResult, TipRelief,
 };
 use rhai::{Array, Dynamic, Engine, Map, NativeCallContext, INT};
 use std::sync::Arc;
@@ -29,14 +29,7 @@ pub struct Ste {
     pub iso_c_gamma: f64,
 }
 
-/// The script's STE table: k(φ, T) and STE(φ, T) over several torques.
-#[derive(Clone)]
-pub struct SteTab {
-    /// The tables.
-    pub table: Arc<SteTable>,
-    /// Where it came from, for summaries.
-    pub origin: String,
-}
+pub use super::api_ste_table::SteTab;
 
 const STE_OPTIONS: &[&str] = &[
     "torque",
@@ -97,7 +90,8 @@ fn flank(o: &Opts, what: &str, base: FlankModification) -> RResult<FlankModifica
     Ok(f)
 }
 
-fn ste_options(map: &Map) -> RResult<(SteOptions, Option<String>, Option<Vec<f64>>)> {
+/// The LTCA options of `ste` / `ste_table`, the label and the `torques` of a table.
+pub(super) fn ste_options(map: &Map) -> RResult<(SteOptions, Option<String>, Option<Vec<f64>>)> {
     let o = Opts::new("ste", map, STE_OPTIONS)?;
     let mut opts = SteOptions {
         torque: o.f64_or("torque", 0.0)?,
@@ -210,6 +204,19 @@ impl Ste {
     pub fn curve_um(&self) -> Series {
         closed(&self.label, "µm", &self.result.phase, &self.result.ste, 1e6)
     }
+    /// Tangent mesh stiffness Σk_j of loaded slices over mesh phase (N/m).
+    pub fn k_tangent(&self) -> Series {
+        let r = &self.result;
+        Series::new(
+            "tangent mesh stiffness",
+            "N/m",
+            "mesh phase",
+            "",
+            r.phase.clone(),
+            r.k_tangent.clone(),
+        )
+        .expect("equal lengths")
+    }
     /// Secant TVMS over mesh phase (N/m).
     pub fn k(&self) -> Series {
         let r = &self.result;
@@ -246,89 +253,30 @@ pub fn is_ste(v: &Dynamic) -> bool {
     v.is::<Ste>()
 }
 
-fn table_csv(t: &SteTable) -> String {
-    let mut out = String::from("phase,torque,ste_m,k\n");
-    for (j, torque) in t.ste.torques.iter().enumerate() {
-        let (ste, k) = (t.ste.row(j), t.k.row(j));
-        for i in 0..t.ste.n {
-            out.push_str(&format!(
-                "{},{},{},{}\n",
-                i as f64 / t.ste.n as f64,
-                torque,
-                ste[i],
-                k[i]
-            ));
-        }
-    }
-    out
-}
-
-fn tab_summary(t: &SteTab) -> String {
-    let tq: Vec<String> = t.table.ste.torques.iter().map(|x| fmt_num(*x)).collect();
-    let means: Vec<String> = (0..t.table.k.torque_count())
-        .map(|j| fmt_num(t.table.k.row(j).iter().sum::<f64>() / t.table.k.n as f64))
-        .collect();
-    format!(
-        "STE table ({}): {} phases × torques [{}] N·m; mean k [{}] N/m",
-        t.origin,
-        t.table.ste.n,
-        tq.join(", "),
-        means.join(", ")
-    )
-}
-
 /// Register the STE, table and ISO 6336 functions.
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<Ste>("ste");
-    engine.register_type_with_name::<SteTab>("ste_table");
+    super::api_ste_table::register_type(engine);
+    register_ste(engine, ctx);
+    super::api_ste_table::register_tables(engine, ctx);
+    register_iso(engine);
+    register_ste_getters(engine);
+    register_ste_results(engine);
+    register_ste_plots(engine, ctx);
+    engine.register_fn("to_string", |s: &mut Ste| ste_summary(s));
+    engine.register_fn("to_debug", |s: &mut Ste| ste_summary(s));
+}
+
+/// `pair.ste(#{ … })`.
+fn register_ste(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "ste", &["pair: &mut mesh", "opts: map", "ste"],
         "Loaded tooth contact: STE and mesh stiffness over one mesh period. #{ torque (N·m, required), positions (default 64), slices (default 50 helical, 1 spur), misalignment (m, normal separation across the face), tip_relief: #{ amount (m), start_diameter (m) | start_roll_angle (rad), shape \"linear\"|\"parabolic\" }, crowning (m), helix_slope (m) — both gears, or per gear in pinion: #{…} / wheel: #{…}; convention \"exact\"|\"ross\", label }.",
         move |nc: NativeCallContext, p: &mut Pair, map: Map| compute(&nc, &c, p, &map));
-    let c = Arc::clone(ctx);
-    def(engine, "ste_table", &["pair: &mut mesh", "opts: map", "ste_table"],
-        "STE and mesh stiffness tables k(φ, T) over mesh phase and #{ torques: [N·m, ascending], … } (other options as ste) for models whose torque varies.",
-        move |nc: NativeCallContext, p: &mut Pair, map: Map| -> RResult<SteTab> {
-            let (opts, _, torques) = ste_options(&map)?;
-            let Some(torques) = torques else {
-                return fail("ste_table: option `torques` (array of N·m, ascending) is required");
-            };
-            let table = stiffness::ste_table(p, &torques, &opts).map_err(engine_err)?;
-            let _ = (&nc, &c);
-            Ok(SteTab { table: Arc::new(table), origin: format!("LTCA of `{}/{}`", p.pinion.spec.name, p.wheel.spec.name) })
-        });
-    let c = Arc::clone(ctx);
-    def(engine, "ste_table", &["path: string", "opts: map", "ste_table"],
-        "Import an STE table from CSV (path relative to the script): columns phase | angle_rad | angle_deg | angle, optional torque (N·m), ste_m | ste_mm | ste_um | ste; #{ pinion: gear (required), torque (N·m, if no column), angle_unit \"rad\"|\"deg\", ste_unit \"m\"|\"mm\"|\"um\", positions }.",
-        move |path: &str, map: Map| -> RResult<SteTab> {
-            let o = Opts::new("ste_table", &map, &["pinion", "torque", "angle_unit", "ste_unit", "positions"])?;
-            let Some(pinion) = o.get("pinion").and_then(|g| g.read_lock::<Gear>().map(|g| g.clone())) else {
-                return fail("ste_table: option `pinion` (the driving gear, for its teeth and base radius) is required");
-            };
-            let mut opts = ImportOptions { torque: o.f64("torque")?, ..ImportOptions::default() };
-            opts.angle_unit = match o.str("angle_unit")?.as_deref() {
-                None => None,
-                Some("rad") => Some(AngleUnit::Rad),
-                Some("deg") => Some(AngleUnit::Deg),
-                Some(s) => return fail(format!("ste_table: angle_unit \"{s}\" is unknown; use \"rad\" or \"deg\"")),
-            };
-            opts.ste_unit = match o.str("ste_unit")?.as_deref() {
-                None => None,
-                Some("m") => Some(LengthUnit::M),
-                Some("mm") => Some(LengthUnit::Mm),
-                Some("um") => Some(LengthUnit::Um),
-                Some(s) => return fail(format!("ste_table: ste_unit \"{s}\" is unknown; use \"m\", \"mm\" or \"um\"")),
-            };
-            if let Some(p) = o.get("positions") {
-                opts.positions = count(p, "ste_table: positions", 4)?;
-            }
-            let full = c.input_path(path);
-            let text = std::fs::read_to_string(&full)
-                .map_err(|e| format!("ste_table: cannot read `{}`: {e}", full.display()))?;
-            let table = stiffness::import_ste(&text, &pinion, &opts)
-                .map_err(|e| format!("ste_table: `{path}`: {e}"))?;
-            Ok(SteTab { table: Arc::new(table), origin: format!("imported from `{path}`") })
-        });
+}
+
+/// `pair.iso6336()` and `pair.iso6336(#{ … })`.
+fn register_iso(engine: &mut Engine) {
     def(engine, "iso6336", &["pair: &mut mesh", "map"],
         "ISO 6336-1 method B stiffness: #{ c_prime_th, c_prime, c_gamma_alpha, c_gamma_beta (N/(mm·µm)), c_m, c_r, c_b, q_prime (mm·µm/N), mesh_stiffness, single_stiffness (N/m), n_e1 (rpm), warnings } for a load ≥ 100 N/mm.",
         |p: &mut Pair| iso_map(p, &Iso6336Options::default()));
@@ -344,82 +292,30 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             };
             iso_map(p, &opts)
         });
+}
 
-    getter(
-        engine,
-        "ste",
-        "mean",
-        "number",
-        "Mean STE over the mesh period (m).",
-        |s: &mut Ste| s.result.mean(),
-    );
-    getter(
-        engine,
-        "ste",
-        "ptp",
-        "number",
-        "Peak-to-peak STE (m).",
-        |s: &mut Ste| s.result.ptp(),
-    );
-    getter(
-        engine,
-        "ste",
-        "k_mean",
-        "number",
-        "Mean secant mesh stiffness T/(STE·r_b1) (N/m, transverse line of action).",
-        |s: &mut Ste| s.result.k_mean(),
-    );
-    getter(
-        engine,
-        "ste",
-        "k",
-        "series",
-        "Secant mesh stiffness over mesh phase (N/m).",
-        |s: &mut Ste| s.k(),
-    );
-    getter(
-        engine,
-        "ste",
-        "k_tangent",
-        "series",
-        "Tangent mesh stiffness Σk_j of loaded slices over mesh phase (N/m).",
-        |s: &mut Ste| {
-            let r = &s.result;
-            Series::new(
-                "tangent mesh stiffness",
-                "N/m",
-                "mesh phase",
-                "",
-                r.phase.clone(),
-                r.k_tangent.clone(),
-            )
-            .expect("equal lengths")
-        },
-    );
-    getter(
-        engine,
-        "ste",
-        "curve",
-        "series",
-        "STE over mesh phase (m).",
-        |s: &mut Ste| s.curve(),
-    );
-    getter(
-        engine,
-        "ste",
-        "torque",
-        "number",
-        "Pinion torque (N·m).",
-        |s: &mut Ste| s.result.torque,
-    );
-    getter(
-        engine,
-        "ste",
-        "force",
-        "number",
-        "Transverse base-tangent force F = T/r_b1 (N).",
-        |s: &mut Ste| s.result.force,
-    );
+/// The `ste` object's properties.
+fn register_ste_getters(engine: &mut Engine) {
+    #[rustfmt::skip]
+    let numbers: [(&str, &str, fn(&mut Ste) -> f64); 5] = [
+        ("mean", "Mean STE over the mesh period (m).", |s| s.result.mean()),
+        ("ptp", "Peak-to-peak STE (m).", |s| s.result.ptp()),
+        ("k_mean", "Mean secant mesh stiffness T/(STE·r_b1) (N/m, transverse line of action).", |s| s.result.k_mean()),
+        ("torque", "Pinion torque (N·m).", |s| s.result.torque),
+        ("force", "Transverse base-tangent force F = T/r_b1 (N).", |s| s.result.force),
+    ];
+    for (name, doc, f) in numbers {
+        getter(engine, "ste", name, "number", doc, f);
+    }
+    #[rustfmt::skip]
+    let curves: [(&str, &str, fn(&mut Ste) -> Series); 3] = [
+        ("k", "Secant mesh stiffness over mesh phase (N/m).", |s| s.k()),
+        ("k_tangent", "Tangent mesh stiffness Σk_j of loaded slices over mesh phase (N/m).", |s| s.k_tangent()),
+        ("curve", "STE over mesh phase (m).", |s| s.curve()),
+    ];
+    for (name, doc, f) in curves {
+        getter(engine, "ste", name, "series", doc, f);
+    }
     getter(
         engine,
         "ste",
@@ -428,6 +324,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "Legend label of this STE.",
         |s: &mut Ste| s.label.clone(),
     );
+}
+
+/// `ste.harmonics(n)` and `ste.face_load(i)`.
+fn register_ste_results(engine: &mut Engine) {
     def(
         engine,
         "harmonics",
@@ -458,10 +358,13 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             if i < 0 || i as usize >= r.phase.len() {
                 return fail(format!("face_load: position {i} is outside 0..={}", r.phase.len() - 1));
             }
-            let z = (0..r.slices).map(|j| (j as f64 + 0.5) * r.slice_width).collect();
-            Series::new(&format!("load at φ = {}", fmt_num(r.phase[i as usize])), "N", "face position z", "m", z, r.face_load(i as usize))
+            Series::new(&format!("load at φ = {}", fmt_num(r.phase[i as usize])), "N", "face position z", "m", r.slice_positions(), r.face_load(i as usize))
                 .map_err(engine_err)
         });
+}
+
+/// `ste.plot()`, `ste.plot(what)` and `ste.to_csv(path)`.
+fn register_ste_plots(engine: &mut Engine, ctx: &Ctx) {
     def(
         engine,
         "plot",
@@ -487,7 +390,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
                     let n = r.phase.len();
                     (0..4).map(|q| {
                         let i = q * n / 4;
-                        let z = (0..r.slices).map(|j| (j as f64 + 0.5) * r.slice_width / 1e-3).collect();
+                        let z = r.slice_positions().iter().map(|z| z / 1e-3).collect();
                         Series::new(&format!("φ = {}", fmt_num(r.phase[i])), "N", "face position z", "mm", z, r.face_load(i)).expect("equal lengths")
                     }).collect()
                 }
@@ -500,71 +403,9 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     def(engine, "to_csv", &["s: &mut ste", "path: string", "string"],
         "Write phase, torque, ste_m, k as CSV (re-importable with ste_table(path, …)); returns the path written.",
         move |s: &mut Ste, path: &str| -> RResult<String> {
-            let r = &s.result;
-            let t = SteTable {
-                ste: crate::table::PhaseTable::new(vec![r.torque], r.ste.len(), r.ste.clone()).map_err(engine_err)?,
-                k: crate::table::PhaseTable::new(vec![r.torque], r.k.len(), r.k.clone()).map_err(engine_err)?,
-                base_radius: r.force.recip() * r.torque,
-            };
-            super::api_plot::save_bytes(&c, path, table_csv(&t).as_bytes())
+            let t = s.result.to_table().map_err(engine_err)?;
+            super::api_plot::save_bytes(&c, path, t.to_csv().as_bytes())
         });
-    let c = Arc::clone(ctx);
-    def(
-        engine,
-        "to_csv",
-        &["t: &mut ste_table", "path: string", "string"],
-        "Write the table as CSV rows phase, torque, ste_m, k; returns the path written.",
-        move |t: &mut SteTab, path: &str| {
-            super::api_plot::save_bytes(&c, path, table_csv(&t.table).as_bytes())
-        },
-    );
-    getter(
-        engine,
-        "ste_table",
-        "torques",
-        "array",
-        "Torques of the rows (N·m).",
-        |t: &mut SteTab| -> Array {
-            t.table
-                .ste
-                .torques
-                .iter()
-                .map(|x| Dynamic::from_float(*x))
-                .collect()
-        },
-    );
-    def(engine, "k_at", &["t: &mut ste_table", "torque: number", "series"],
-        "Mesh stiffness over mesh phase at `torque` (N·m), interpolated linearly between rows (N/m).",
-        |t: &mut SteTab, torque: Dynamic| -> RResult<Series> {
-            let tq = super::args::num(&torque, "k_at: torque")?;
-            let n = t.table.k.n;
-            let phase = (0..n).map(|i| i as f64 / n as f64).collect();
-            Series::new(&format!("k at {} N·m", fmt_num(tq)), "N/m", "mesh phase", "", phase, t.table.k.at_torque(tq)).map_err(engine_err)
-        });
-    def(
-        engine,
-        "ste_at",
-        &["t: &mut ste_table", "torque: number", "series"],
-        "STE over mesh phase at `torque` (N·m), interpolated linearly between rows (m).",
-        |t: &mut SteTab, torque: Dynamic| -> RResult<Series> {
-            let tq = super::args::num(&torque, "ste_at: torque")?;
-            let n = t.table.ste.n;
-            let phase = (0..n).map(|i| i as f64 / n as f64).collect();
-            Series::new(
-                &format!("STE at {} N·m", fmt_num(tq)),
-                "m",
-                "mesh phase",
-                "",
-                phase,
-                t.table.ste.at_torque(tq),
-            )
-            .map_err(engine_err)
-        },
-    );
-    engine.register_fn("to_string", |s: &mut Ste| ste_summary(s));
-    engine.register_fn("to_debug", |s: &mut Ste| ste_summary(s));
-    engine.register_fn("to_string", |t: &mut SteTab| tab_summary(t));
-    engine.register_fn("to_debug", |t: &mut SteTab| tab_summary(t));
 }
 
 /// A periodic curve over mesh phase drawn over a closed period, scaled by `scale`.

@@ -25,6 +25,7 @@ mod api_report;
 mod api_series;
 mod api_signal;
 mod api_ste;
+mod api_ste_table;
 mod api_sweep;
 
 use rhai::{Dynamic, Engine, FuncRegistration, RhaiNativeFunc, Scope, Variant, AST};

@@ -340,6 +340,42 @@ mod tests {
     }
 
     #[test]
+    fn to_csv_of_an_ltca_table_re_imports_to_the_same_table() {
+        // SteTable::to_csv prints full f64 precision, and import_ste recomputes k = T/(STE r_b1)
+        // from the STE column alone: both tables must come back, and the base radius must
+        // equal the pinion's own r_b1 (an independent value).
+        let pair = paper_pair();
+        let opts = SteOptions {
+            torque: 100.0,
+            positions: 16,
+            slices: Some(10),
+            ..Default::default()
+        };
+        let r = ste(&pair, &opts).unwrap();
+        let t = r.to_table().unwrap();
+        assert!((t.base_radius - pair.pinion.base_radius).abs() < 1e-12 * pair.pinion.base_radius);
+        let csv = t.to_csv();
+        assert!(csv.starts_with("phase,torque,ste_m,k\n0,100,"));
+        assert_eq!(csv.lines().count(), 17);
+        let back = import_ste(
+            &csv,
+            &pair.pinion,
+            &ImportOptions {
+                positions: 16,
+                ..opts()
+            },
+        )
+        .unwrap();
+        for i in 0..16 {
+            assert!(((back.ste.row(0)[i] - r.ste[i]) / r.ste[i]).abs() < 1e-12);
+            assert!(((back.k.row(0)[i] - r.k[i]) / r.k[i]).abs() < 1e-9);
+        }
+        let mean = r.k.iter().sum::<f64>() / 16.0;
+        assert!((t.k_means()[0] - mean).abs() < 1e-9 * mean);
+        assert!((t.k_means()[0] - r.k_mean()).abs() < 1e-9 * mean);
+    }
+
+    #[test]
     fn round_trip_of_a_computed_table() {
         // Written at the table's own phases, resampling onto the same grid is the identity, so
         // the imported table equals the computed one up to the 12 printed digits.

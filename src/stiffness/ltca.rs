@@ -159,6 +159,22 @@ impl SteResult {
         }
         out
     }
+
+    /// Centre of every slice across the face, measured from the low-z face end (m).
+    pub fn slice_positions(&self) -> Vec<f64> {
+        (0..self.slices)
+            .map(|j| (j as f64 + 0.5) * self.slice_width)
+            .collect()
+    }
+
+    /// This result as a one-torque [`SteTable`] (base radius r_b1 = T/F, m).
+    pub fn to_table(&self) -> Result<SteTable, crate::table::TableError> {
+        Ok(SteTable {
+            ste: PhaseTable::new(vec![self.torque], self.ste.len(), self.ste.clone())?,
+            k: PhaseTable::new(vec![self.torque], self.k.len(), self.k.clone())?,
+            base_radius: self.force.recip() * self.torque,
+        })
+    }
 }
 
 /// STE and mesh stiffness tables over mesh phase and torque.
@@ -170,6 +186,34 @@ pub struct SteTable {
     pub k: PhaseTable,
     /// Pinion base radius r_b1 (m).
     pub base_radius: f64,
+}
+
+impl SteTable {
+    /// The tables as CSV text, one row per phase and torque: `phase,torque,ste_m,k`
+    /// (phase in mesh cycles, N·m, m, N/m); re-importable with [`super::import_ste`].
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("phase,torque,ste_m,k\n");
+        for (j, torque) in self.ste.torques.iter().enumerate() {
+            let (ste, k) = (self.ste.row(j), self.k.row(j));
+            for i in 0..self.ste.n {
+                out.push_str(&format!(
+                    "{},{},{},{}\n",
+                    i as f64 / self.ste.n as f64,
+                    torque,
+                    ste[i],
+                    k[i]
+                ));
+            }
+        }
+        out
+    }
+
+    /// Mean mesh stiffness of each torque row over the mesh period (N/m).
+    pub fn k_means(&self) -> Vec<f64> {
+        (0..self.k.torque_count())
+            .map(|j| self.k.row(j).iter().sum::<f64>() / self.k.n as f64)
+            .collect()
+    }
 }
 
 /// Contacts of every position, sorted by gap: the torque-independent part of the LTCA.

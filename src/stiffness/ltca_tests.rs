@@ -474,3 +474,26 @@ fn exact_kinematics_match_direct_pair_stiffness() {
         assert!(rel(r.k[i], k) < 5e-5, "φ = {phi}: {} vs {k}", r.k[i]);
     }
 }
+
+#[test]
+fn slice_positions_are_the_slice_centres_across_the_face() {
+    // Independent value: n equal slices of a face of width b have centres (j + ½) b / n,
+    // the last one half a slice short of the face end.
+    let pair = paper_pair();
+    let r = ste(
+        &pair,
+        &SteOptions {
+            torque: 100.0,
+            positions: 8,
+            slices: Some(10),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let z = r.slice_positions();
+    assert_eq!(z.len(), 10);
+    let b = pair.face_width;
+    assert!((z[0] - b / 20.0).abs() < 1e-15);
+    assert!((z[9] - (b - b / 20.0)).abs() < 1e-15);
+    assert_eq!(z.len(), r.face_load(0).len());
+}
