@@ -212,9 +212,20 @@ fn n(v: &Dynamic, what: &str) -> RResult<f64> {
 }
 
 /// Register the gearbox type and its building methods.
-pub fn register(engine: &mut Engine, _ctx: &Ctx) {
+pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<ShaftSpec>("shaft");
     engine.register_type_with_name::<Gearbox>("gearbox");
+    register_building(engine);
+    register_loads(engine);
+    register_files(engine, ctx);
+    engine.register_fn("to_string", |s: &mut ShaftSpec| shaft_summary(s));
+    engine.register_fn("to_debug", |s: &mut ShaftSpec| shaft_summary(s));
+    engine.register_fn("to_string", |b: &mut Gearbox| b.summary());
+    engine.register_fn("to_debug", |b: &mut Gearbox| b.summary());
+}
+
+/// `shaft(#{ … })`, `gearbox()`, and adding shafts, gears, masses, bearings and meshes.
+fn register_building(engine: &mut Engine) {
     def(engine, "shaft", &["opts: map", "shaft"],
         "A shaft along z: #{ name, length (m), diameter (m), bore (m) | sections: [#{ length, diameter, bore }], material (default steel), element_length (m, default 5 mm) }.",
         |m: Map| shaft_from(&m));
@@ -271,6 +282,10 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             def(engine, "connect", params, doc, |nc: NativeCallContext, b: &mut Gearbox, p: Pair, m: Map| connect(&nc, b, p, &m));
         }
     }
+}
+
+/// Torques, brakes, loads and damping of a gearbox.
+fn register_loads(engine: &mut Engine) {
     def(engine, "torque", &["box: &mut gearbox", "shaft: string", "at: number", "torque: number", "()"],
         "An input torque about +z (N·m) at `at` (m) on a shaft; its shaft is the input (turning about +z for a positive torque).",
         |b: &mut Gearbox, shaft: &str, pos: Dynamic, t: Dynamic| -> RResult<()> {
@@ -322,7 +337,11 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             b.set_damping(damping);
             Ok(())
         });
-    let c = Arc::clone(_ctx);
+}
+
+/// `to_json`, `gearbox_from_json` and the `ball_bearing` stiffness helper.
+fn register_files(engine: &mut Engine, ctx: &Ctx) {
+    let c = Arc::clone(ctx);
     def(engine, "to_json", &["box: &mut gearbox", "path: string", "string"],
         "Write the model description (shafts, gears, bearings, meshes, loads) as JSON; returns the path written.",
         move |b: &mut Gearbox, path: &str| -> RResult<String> {
@@ -330,7 +349,7 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             let text = serde_json::to_string_pretty(&spec).map_err(engine_err)?;
             super::api_plot::save_bytes(&c, path, text.as_bytes())
         });
-    let c = Arc::clone(_ctx);
+    let c = Arc::clone(ctx);
     def(engine, "gearbox_from_json", &["path: string", "gearbox"],
         "Load a model description written by `to_json` (path relative to the script); it can be analysed but not re-meshed by pair.",
         move |path: &str| -> RResult<Gearbox> {
@@ -367,10 +386,6 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             out.insert("radial".into(), Dynamic::from_float(k));
             Ok(out)
         });
-    engine.register_fn("to_string", |s: &mut ShaftSpec| shaft_summary(s));
-    engine.register_fn("to_debug", |s: &mut ShaftSpec| shaft_summary(s));
-    engine.register_fn("to_string", |b: &mut Gearbox| b.summary());
-    engine.register_fn("to_debug", |b: &mut Gearbox| b.summary());
 }
 
 fn connect(nc: &NativeCallContext, b: &mut Gearbox, p: Pair, m: &Map) -> RResult<()> {

@@ -238,6 +238,17 @@ fn section_series(s: &Static, shaft: &str, what: &str) -> RResult<Series> {
 pub fn register(engine: &mut Engine, _ctx: &Ctx) {
     engine.register_type_with_name::<Modes>("modes");
     engine.register_type_with_name::<Static>("static_solution");
+    register_modes(engine);
+    register_statics(engine);
+    register_static_results(engine);
+    engine.register_fn("to_string", |m: &mut Modes| modes_summary(m));
+    engine.register_fn("to_debug", |m: &mut Modes| modes_summary(m));
+    engine.register_fn("to_string", |s: &mut Static| static_summary(s));
+    engine.register_fn("to_debug", |s: &mut Static| static_summary(s));
+}
+
+/// `box.modes(n)` and the modes' properties, energy shares, shapes and plot.
+fn register_modes(engine: &mut Engine) {
     def(engine, "modes", &["box: &mut gearbox", "n: int", "modes"],
         "The n lowest natural frequencies and mode shapes of the assembled gearbox (mean mesh stiffness), each named by its largest strain-energy share.",
         |b: &mut Gearbox, n: Dynamic| -> RResult<Modes> {
@@ -308,7 +319,10 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             p.y_label = "normalised displacement (–)".into();
             Ok(super::api_plot::Plot(p))
         });
+}
 
+/// `box.static()`, `box.static(torque)`, misalignment, deflections and section loads.
+fn register_statics(engine: &mut Engine) {
     def(engine, "static", &["box: &mut gearbox", "static_solution"],
         "Static solution under the gearbox's torques with the mean mesh stiffness: deflections, bearing reactions, shaft loads and each mesh's misalignment.",
         |b: &mut Gearbox| solve_static(b, None));
@@ -343,6 +357,10 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
     def(engine, "loads", &["s: &mut static_solution", "shaft: string", "what: string", "series"],
         "Section resultants along a shaft: \"torque\" (N·m), \"moment\" (bending, N·m), \"shear\" (N) or \"axial\" (N).",
         |s: &mut Static, shaft: &str, what: &str| section_series(s, shaft, what));
+}
+
+/// The static solution's properties and its plots along the shafts.
+fn register_static_results(engine: &mut Engine) {
     getter(
         engine,
         "static_solution",
@@ -403,9 +421,4 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             };
             Ok(super::api_plot::Plot(p))
         });
-
-    engine.register_fn("to_string", |m: &mut Modes| modes_summary(m));
-    engine.register_fn("to_debug", |m: &mut Modes| modes_summary(m));
-    engine.register_fn("to_string", |s: &mut Static| static_summary(s));
-    engine.register_fn("to_debug", |s: &mut Static| static_summary(s));
 }

@@ -15,6 +15,13 @@ use std::sync::Arc;
 
 /// Register `ste`, `simulate_1d` and `campbell` on a gearbox.
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
+    register_box_ste(engine, ctx);
+    register_box_oned(engine, ctx);
+    register_box_campbell(engine);
+}
+
+/// `box.ste(pair, #{ shafts, torque, … })`: the STE of a connected pair, rigid or flexible shafts.
+fn register_box_ste(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "ste", &["box: &mut gearbox", "pair: mesh", "opts: map", "ste"],
         "The STE of a connected pair with #{ shafts: \"rigid\" | \"flexible\" (misalignment from the static deflection at this torque), torque (pinion, N·m), … pair.ste options }.",
@@ -40,6 +47,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             }
             super::api_ste::compute(&nc, &c, &p, &m)
         });
+}
+
+/// `box.simulate_1d(sweep, #{ … })`: the 1D model of the gearbox's first mesh.
+fn register_box_oned(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "simulate_1d", &["box: &mut gearbox", "sweep: sweep", "opts: map", "oned_results"],
         "The paper's 1D model of the gearbox's first mesh, with the mounted gears' polar inertias: #{ stiffness (required), steps_per_mesh, … oned options }.",
@@ -70,6 +81,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             let model = super::api_oned::model_of(&first.pair, &model_opts)?;
             super::api_oned::run(&c, &nc, &model, &sweep, &run_opts)
         });
+}
+
+/// `box.campbell(#{ … })`: the Campbell diagram against the input-shaft speed.
+fn register_box_campbell(engine: &mut Engine) {
     def(engine, "campbell", &["box: &mut gearbox", "opts: map", "campbell"],
         "Campbell diagram of the gearbox against the input-shaft speed: #{ speeds: [from, to] (rad/s), modes (default 10), points (default 60), mesh_harmonics (default 2), shaft_harmonics (default 1), gyroscopic (default false), f_max (Hz), title }; mesh-order and shaft-order lines, crossings marked.",
         |b: &mut Gearbox, m: Map| -> RResult<super::api_report::Campbell> {

@@ -32,6 +32,13 @@ fn assert_close_impl(actual: f64, expected: f64, rtol: f64, what: &str) -> RResu
 
 /// Register the core functions.
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
+    register_checks(engine);
+    register_params(engine, ctx);
+    register_run_info(engine, ctx);
+}
+
+/// `assert_close`, `assert` and `fmt`.
+fn register_checks(engine: &mut Engine) {
     def(
         engine,
         "assert_close",
@@ -75,6 +82,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "A number as text with 4 significant digits (plain for 0.001 ≤ |x| < 1e6, else scientific).",
         |x: Dynamic| -> RResult<String> { Ok(crate::series::fmt_num(num(&x, "fmt: x")?)) },
     );
+}
+
+/// `param(name, default)` and `doe(…)`.
+fn register_params(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(
         engine,
@@ -121,6 +132,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
                 .collect()
         },
     );
+}
+
+/// `out_dir()` and `warn(msg)`.
+fn register_run_info(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(
         engine,

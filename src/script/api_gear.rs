@@ -1,6 +1,7 @@
 //! `gear(...)` and `mesh(...)`: involute gears and external pairs (geometry only; the
 //! stiffness bindings are in `api_ste.rs`).
 
+use super::api_series::Row;
 use super::args::{engine_err, fail, num, type_of, Opts, RResult};
 use super::{def, getter, warn_call, Ctx};
 use crate::geometry::{Gear, GearSpec, Pair, PairSpec, Rack};
@@ -224,7 +225,7 @@ fn register_gear_properties(engine: &mut Engine) {
         },
     );
     #[rustfmt::skip]
-    let numbers: [(&str, &str, fn(&mut Gear) -> f64); 15] = [
+    let numbers: [Row<Gear, f64>; 15] = [
         ("module", "Normal module m_n (m).", |g| g.spec.normal_module),
         ("helix_angle", "Helix angle β (rad), + right hand.", |g| g.spec.helix_angle),
         ("face_width", "Face width b (m).", |g| g.spec.face_width),
@@ -266,7 +267,7 @@ fn register_mesh_properties(engine: &mut Engine) {
         |p: &mut Pair| p.wheel.clone(),
     );
     #[rustfmt::skip]
-    let numbers: [(&str, &str, fn(&mut Pair) -> f64); 15] = [
+    let numbers: [Row<Pair, f64>; 15] = [
         ("contact_ratio", "Transverse contact ratio ε_α (–).", |p| p.contact_ratio),
         ("overlap_ratio", "Overlap ratio ε_β (–).", |p| p.overlap_ratio),
         ("total_contact_ratio", "Total contact ratio ε_γ = ε_α + ε_β (–).", |p| p.total_contact_ratio),

@@ -9,6 +9,7 @@
 
 use super::api_plot::save_bytes;
 use super::api_series::to_series;
+use super::api_series::Row;
 use super::api_signal::{heat_opts, series_of, sig_err, spectral, speed_series, PICTURE, SPECTRAL};
 use super::args::{count, fail, floats, num, Opts, RResult};
 use super::{def, getter, Ctx};
@@ -305,7 +306,7 @@ fn register_order_maps(engine: &mut Engine, ctx: &Ctx) {
         |m: &mut OrderMapObj| m.svg(),
     );
     #[rustfmt::skip]
-    let counts: [(&str, &str, fn(&mut OrderMapObj) -> INT); 3] = [
+    let counts: [Row<OrderMapObj, INT>; 3] = [
         ("blocks", "Number of blocks (speeds).", |m| m.map.speed.len() as INT),
         ("revolutions", "Block length (revolutions); the order resolution is 1/revolutions.", |m| m.map.revolutions as INT),
         ("samples_per_rev", "Angle-domain samples per revolution used.", |m| m.map.samples_per_rev as INT),

@@ -6,6 +6,9 @@ use crate::series::{fmt_num, linspace, Series};
 use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext, INT};
 use std::sync::Arc;
 
+/// One row of a table of properties or methods: name, doc line (with units), the function.
+pub(super) type Row<T, R> = (&'static str, &'static str, fn(&mut T) -> R);
+
 /// Summary shown by `print(series)`.
 pub fn summary(s: &Series) -> String {
     if s.is_empty() {
@@ -210,7 +213,7 @@ fn register_statistics(engine: &mut Engine) {
         |s: &mut Series| s.len() as INT,
     );
     #[rustfmt::skip]
-    let stats: [(&str, &str, fn(&mut Series) -> f64); 7] = [
+    let stats: [Row<Series, f64>; 7] = [
         ("max", "Largest sample (unit of the series).", |s| s.max()),
         ("min", "Smallest sample (unit of the series).", |s| s.min()),
         ("mean", "Mean of the samples (unit of the series).", |s| s.mean()),

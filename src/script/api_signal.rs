@@ -9,6 +9,7 @@
 
 use super::api_plot::save_bytes;
 use super::api_series::to_series;
+use super::api_series::Row;
 use super::args::{count, fail, floats, num, type_of, Opts, RResult};
 use super::{def, getter, Ctx};
 use crate::plot::heatmap::{render_waterfall, spectrogram_svg, HeatmapOptions, WaterfallOptions};
@@ -367,7 +368,7 @@ fn register_spectrograms(engine: &mut Engine, ctx: &Ctx) {
 /// (Hz), unit, speed (rad/s).
 fn register_spectrogram_properties(engine: &mut Engine) {
     #[rustfmt::skip]
-    let counts: [(&str, &str, fn(&mut Spectro) -> INT); 4] = [
+    let counts: [Row<Spectro, INT>; 4] = [
         ("frames", "Number of frames.", |s| s.sg.frames() as INT),
         ("bins", "Number of frequency bins kept.", |s| s.sg.bins() as INT),
         ("frame_length", "Frame length (samples).", |s| s.sg.frame_length as INT),
@@ -377,7 +378,7 @@ fn register_spectrogram_properties(engine: &mut Engine) {
         getter(engine, "spectrogram", name, "int", doc, f);
     }
     #[rustfmt::skip]
-    let numbers: [(&str, &str, fn(&mut Spectro) -> f64); 2] = [
+    let numbers: [Row<Spectro, f64>; 2] = [
         ("resolution", "Bin width (Hz).", |s| s.sg.resolution()),
         ("sample_rate", "Sample rate of the analysed series (Hz).", |s| s.sg.sample_rate),
     ];

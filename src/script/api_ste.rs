@@ -1,6 +1,7 @@
 //! STE and mesh stiffness bindings: `pair.ste(#{ … })` (the `ste` object, its plots and CSV)
 //! and `pair.iso6336()`; the `ste_table` bindings are in `api_ste_table.rs`.
 
+use super::api_series::Row;
 use super::args::{count, engine_err, fail, floats, type_of, Opts, RResult};
 use super::{def, getter, warn_call, Ctx};
 use crate::geometry::Pair;
@@ -297,7 +298,7 @@ fn register_iso(engine: &mut Engine) {
 /// The `ste` object's properties.
 fn register_ste_getters(engine: &mut Engine) {
     #[rustfmt::skip]
-    let numbers: [(&str, &str, fn(&mut Ste) -> f64); 5] = [
+    let numbers: [Row<Ste, f64>; 5] = [
         ("mean", "Mean STE over the mesh period (m).", |s| s.result.mean()),
         ("ptp", "Peak-to-peak STE (m).", |s| s.result.ptp()),
         ("k_mean", "Mean secant mesh stiffness T/(STE·r_b1) (N/m, transverse line of action).", |s| s.result.k_mean()),
@@ -308,7 +309,7 @@ fn register_ste_getters(engine: &mut Engine) {
         getter(engine, "ste", name, "number", doc, f);
     }
     #[rustfmt::skip]
-    let curves: [(&str, &str, fn(&mut Ste) -> Series); 3] = [
+    let curves: [Row<Ste, Series>; 3] = [
         ("k", "Secant mesh stiffness over mesh phase (N/m).", |s| s.k()),
         ("k_tangent", "Tangent mesh stiffness Σk_j of loaded slices over mesh phase (N/m).", |s| s.k_tangent()),
         ("curve", "STE over mesh phase (m).", |s| s.curve()),

@@ -33,23 +33,41 @@ fn tab_summary(t: &SteTab) -> String {
 
 /// The options of `ste_table(path, #{ … })` and the pinion they name.
 fn import_options(map: &Map) -> RResult<(Gear, ImportOptions)> {
-    let o = Opts::new("ste_table", map, &["pinion", "torque", "angle_unit", "ste_unit", "positions"])?;
-    let Some(pinion) = o.get("pinion").and_then(|g| g.read_lock::<Gear>().map(|g| g.clone())) else {
+    let o = Opts::new(
+        "ste_table",
+        map,
+        &["pinion", "torque", "angle_unit", "ste_unit", "positions"],
+    )?;
+    let Some(pinion) = o
+        .get("pinion")
+        .and_then(|g| g.read_lock::<Gear>().map(|g| g.clone()))
+    else {
         return fail("ste_table: option `pinion` (the driving gear, for its teeth and base radius) is required");
     };
-    let mut opts = ImportOptions { torque: o.f64("torque")?, ..ImportOptions::default() };
+    let mut opts = ImportOptions {
+        torque: o.f64("torque")?,
+        ..ImportOptions::default()
+    };
     opts.angle_unit = match o.str("angle_unit")?.as_deref() {
         None => None,
         Some("rad") => Some(AngleUnit::Rad),
         Some("deg") => Some(AngleUnit::Deg),
-        Some(s) => return fail(format!("ste_table: angle_unit \"{s}\" is unknown; use \"rad\" or \"deg\"")),
+        Some(s) => {
+            return fail(format!(
+                "ste_table: angle_unit \"{s}\" is unknown; use \"rad\" or \"deg\""
+            ))
+        }
     };
     opts.ste_unit = match o.str("ste_unit")?.as_deref() {
         None => None,
         Some("m") => Some(LengthUnit::M),
         Some("mm") => Some(LengthUnit::Mm),
         Some("um") => Some(LengthUnit::Um),
-        Some(s) => return fail(format!("ste_table: ste_unit \"{s}\" is unknown; use \"m\", \"mm\" or \"um\"")),
+        Some(s) => {
+            return fail(format!(
+                "ste_table: ste_unit \"{s}\" is unknown; use \"m\", \"mm\" or \"um\""
+            ))
+        }
     };
     if let Some(p) = o.get("positions") {
         opts.positions = count(p, "ste_table: positions", 4)?;

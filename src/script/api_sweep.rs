@@ -79,6 +79,22 @@ pub fn torque_of(v: &Dynamic, what: &str) -> RResult<TorqueProfile> {
 pub fn register(engine: &mut Engine, _ctx: &Ctx) {
     engine.register_type_with_name::<SpeedProfile>("sweep");
     engine.register_type_with_name::<TorqueProfile>("torque_profile");
+    register_speed_profiles(engine);
+    register_torque_profiles(engine);
+    register_sweep_properties(engine);
+    engine.register_fn("to_string", |p: &mut SpeedProfile| sweep_summary(p));
+    engine.register_fn("to_debug", |p: &mut SpeedProfile| sweep_summary(p));
+    engine.register_fn("to_string", |p: &mut TorqueProfile| {
+        format!(
+            "torque profile {} … {} N·m",
+            fmt_num(p.min_torque()),
+            fmt_num(p.max_torque())
+        )
+    });
+}
+
+/// Speed profiles: `constant`, `runup` and `profile`.
+fn register_speed_profiles(engine: &mut Engine) {
     def(
         engine,
         "constant",
@@ -105,6 +121,10 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             })
         },
     );
+}
+
+/// Torque profiles: `torque_ramp` and `torque_table`.
+fn register_torque_profiles(engine: &mut Engine) {
     def(
         engine,
         "torque_ramp",
@@ -134,6 +154,10 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
             })
         },
     );
+}
+
+/// The sweep's properties and `speed_at(t)`.
+fn register_sweep_properties(engine: &mut Engine) {
     getter(
         engine,
         "sweep",
@@ -165,13 +189,4 @@ pub fn register(engine: &mut Engine, _ctx: &Ctx) {
         "Pinion speed at time t (s) (rad/s).",
         |p: &mut SpeedProfile, t: Dynamic| -> RResult<f64> { Ok(p.speed(num(&t, "speed_at: t")?)) },
     );
-    engine.register_fn("to_string", |p: &mut SpeedProfile| sweep_summary(p));
-    engine.register_fn("to_debug", |p: &mut SpeedProfile| sweep_summary(p));
-    engine.register_fn("to_string", |p: &mut TorqueProfile| {
-        format!(
-            "torque profile {} … {} N·m",
-            fmt_num(p.min_torque()),
-            fmt_num(p.max_torque())
-        )
-    });
 }

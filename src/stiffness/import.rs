@@ -345,13 +345,13 @@ mod tests {
         // from the STE column alone: both tables must come back, and the base radius must
         // equal the pinion's own r_b1 (an independent value).
         let pair = paper_pair();
-        let opts = SteOptions {
+        let ste_opts = SteOptions {
             torque: 100.0,
             positions: 16,
             slices: Some(10),
             ..Default::default()
         };
-        let r = ste(&pair, &opts).unwrap();
+        let r = ste(&pair, &ste_opts).unwrap();
         let t = r.to_table().unwrap();
         assert!((t.base_radius - pair.pinion.base_radius).abs() < 1e-12 * pair.pinion.base_radius);
         let csv = t.to_csv();
