@@ -3,9 +3,9 @@
 //! * [`tooth`]: potential-energy tooth compliance (bending, shear, axial, Sainsot foundation)
 //!   and Hertzian contact (THEORY §A.1–A.5).
 //! * [`ltca`]: loaded tooth contact over all pairs and face slices in contact, with flank
-//!   modifications ([`modify`]) and misalignment: STE(φ, T) and the TVMS k(φ, T) (§A.6–A.7).
+//!   modifications ([`modify`]) and misalignment: STE(φ, T) and the TVMS k(φ, T) (THEORY.md §A.6–A.7).
 //! * [`import`]: STE tables from CSV text.
-//! * [`mod@iso6336`]: ISO 6336-1 method B single and mesh stiffness c′, c_γα, c_γβ (§B).
+//! * [`mod@iso6336`]: ISO 6336-1 method B single and mesh stiffness c′, c_γα, c_γβ (THEORY.md §B).
 //!
 //! Directions: every stiffness here is along the **transverse** line of action (the approach
 //! δ = r_b1 × pinion rotation, force F = T / r_b1). A 3D mesh spring acting along the contact
