@@ -1,80 +1,146 @@
-//! Run control shared by every long computation: one interrupt flag (Ctrl-C) and progress bars.
+//! Run control passed to every long engine computation: a stop token and an optional progress
+//! callback, bundled in [`Control`].
 //!
-//! The flag is process-wide. The CLI and the REPL set it from a Ctrl-C handler; the script engine
-//! polls it between operations and every long Rust loop polls it (cheaply, an atomic load) so a
-//! run stops with its partial result and the REPL session survives.
+//! The engine holds no global state here. A caller that wants to cancel one run among several
+//! gives each its own [`StopToken`]; a caller that wants silence passes [`Control::none`]. The
+//! `geardyn` command, the REPL and the script bindings build their `Control` in
+//! `crate::script::run_control` (a token wrapping the process-wide Ctrl-C flag and terminal
+//! progress bars).
+//!
+//! Long loops poll the token cheaply (one relaxed atomic load every few thousand steps) and
+//! report progress at the same cadence, so a run stops with its partial result.
 
-use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
-static INTERRUPT: AtomicBool = AtomicBool::new(false);
+/// A cloneable stop request: every clone shares one flag, so any holder can stop a run.
+#[derive(Clone, Debug, Default)]
+pub struct StopToken(Arc<AtomicBool>);
 
-/// True once Ctrl-C has been pressed since the last [`clear_interrupt`].
-#[inline]
-pub fn interrupted() -> bool {
-    INTERRUPT.load(Ordering::Relaxed)
-}
-
-/// Ask every running computation to stop at its next poll.
-pub fn request_interrupt() {
-    INTERRUPT.store(true, Ordering::Relaxed);
-}
-
-/// Clear the flag before a new run or REPL line starts.
-pub fn clear_interrupt() {
-    INTERRUPT.store(false, Ordering::Relaxed);
-}
-
-/// Install the process-wide Ctrl-C handler that sets the flag (idempotent; errors are ignored
-/// because a missing handler only means Ctrl-C ends the process the usual way).
-pub fn install_ctrlc_handler() {
-    static INSTALLED: std::sync::Once = std::sync::Once::new();
-    INSTALLED.call_once(|| {
-        let _ = ctrlc::set_handler(request_interrupt);
-    });
-}
-
-/// A progress bar on stderr, shown only when stderr is a terminal and `CI` is unset.
-pub struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-}
-
-impl Progress {
-    /// A bar over `total` units of work (e.g. time steps) labelled `what`.
-    pub fn new(total: u64, what: &str) -> Self {
-        let visible = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
-        let bar = visible.then(|| {
-            let bar = indicatif::ProgressBar::new(total);
-            let style = indicatif::ProgressStyle::with_template(
-                "{msg:>12} [{bar:32}] {percent:>3}% {elapsed_precise} eta {eta}",
-            )
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-            .progress_chars("=> ");
-            bar.set_style(style);
-            bar.set_message(what.to_string());
-            bar
-        });
-        Progress { bar }
+impl StopToken {
+    /// A fresh token, not stopped.
+    pub fn new() -> Self {
+        StopToken::default()
     }
 
-    /// Set the position to `done` units of work.
+    /// Ask every computation polling this token (or a clone) to stop at its next poll.
+    pub fn stop(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+
+    /// True once [`StopToken::stop`] was called since the last [`StopToken::reset`].
     #[inline]
-    pub fn set(&self, done: u64) {
-        if let Some(bar) = &self.bar {
-            bar.set_position(done);
+    pub fn is_stopped(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+
+    /// Clear the request, e.g. before the next run or REPL line.
+    pub fn reset(&self) {
+        self.0.store(false, Ordering::Relaxed);
+    }
+}
+
+/// Receiver of progress reports from a long computation.
+///
+/// `update` is called with `done = 0` when the work starts, then with `done` increasing (units
+/// of work, e.g. time steps, out of `total`), ending at `done == total` when the work
+/// completes; `finish` is called once when the work ends, complete or not (stopped, diverged).
+pub trait Progress: Send + Sync {
+    /// `done` of `total` units of the work `what` (e.g. "1D run") are complete.
+    fn update(&self, what: &str, done: u64, total: u64);
+
+    /// The work `what` ended (complete, stopped or failed); the default does nothing.
+    fn finish(&self, _what: &str) {}
+}
+
+impl<F: Fn(&str, u64, u64) + Send + Sync> Progress for F {
+    fn update(&self, what: &str, done: u64, total: u64) {
+        self(what, done, total)
+    }
+}
+
+/// What a long computation polls: a stop token and an optional progress receiver.
+#[derive(Clone, Default)]
+pub struct Control {
+    /// The stop request polled by the computation.
+    pub stop: StopToken,
+    /// Progress receiver; `None`: silent.
+    pub progress: Option<Arc<dyn Progress>>,
+}
+
+impl std::fmt::Debug for Control {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Control")
+            .field("stopped", &self.stop.is_stopped())
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
+}
+
+impl Control {
+    /// A control that never stops (its token is held by nobody else) and reports nothing.
+    pub fn none() -> Self {
+        Control::default()
+    }
+
+    /// This control with the stop token `stop` (clone it to keep a handle that can stop the run).
+    pub fn with_stop(mut self, stop: StopToken) -> Self {
+        self.stop = stop;
+        self
+    }
+
+    /// This control reporting progress to `progress`.
+    pub fn with_progress(mut self, progress: Arc<dyn Progress>) -> Self {
+        self.progress = Some(progress);
+        self
+    }
+
+    /// This control reporting progress to the closure `f(what, done, total)`.
+    pub fn with_progress_fn(self, f: impl Fn(&str, u64, u64) + Send + Sync + 'static) -> Self {
+        self.with_progress(Arc::new(f))
+    }
+
+    /// True once a stop was requested.
+    #[inline]
+    pub fn is_stopped(&self) -> bool {
+        self.stop.is_stopped()
+    }
+
+    /// Report `done` of `total` units of `what` (nothing without a progress receiver).
+    #[inline]
+    pub fn report(&self, what: &str, done: u64, total: u64) {
+        if let Some(p) = &self.progress {
+            p.update(what, done, total);
         }
     }
 
-    /// Remove the bar from the terminal.
-    pub fn finish(&self) {
-        if let Some(bar) = &self.bar {
-            bar.finish_and_clear();
+    /// Tell the progress receiver that `what` ended.
+    pub fn finish(&self, what: &str) {
+        if let Some(p) = &self.progress {
+            p.finish(what);
         }
     }
 }
 
-impl Drop for Progress {
-    fn drop(&mut self) {
-        self.finish();
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clones_of_a_token_share_the_flag_and_tokens_are_independent() {
+        let a = StopToken::new();
+        let a2 = a.clone();
+        let b = StopToken::new();
+        a2.stop();
+        assert!(a.is_stopped() && !b.is_stopped());
+        a.reset();
+        assert!(!a2.is_stopped());
+        let c = Control::none().with_stop(b.clone());
+        b.stop();
+        assert!(c.is_stopped() && !Control::none().is_stopped());
+        assert_eq!(
+            format!("{c:?}"),
+            "Control { stopped: true, progress: false }"
+        );
     }
 }

@@ -92,7 +92,7 @@ fn main() {
         None => geardyn::repl::run(Arc::new(script_context(Path::new("out"), None))),
         Some(Command::Repl { out }) => geardyn::repl::run(Arc::new(script_context(&out, None))),
         Some(Command::Run { file, out, set }) => {
-            geardyn::control::install_ctrlc_handler();
+            geardyn::script::run_control::install_ctrlc_handler();
             let mut ctx = script_context(&out, Some(&file));
             for (k, v) in set {
                 ctx.params.insert(k, script::prelude::parse_param(&v));

@@ -16,7 +16,7 @@ fn interrupt_stops_a_running_input_and_keeps_the_session() {
     s.handle("let kept = 42;");
     let t = std::thread::spawn(|| {
         std::thread::sleep(Duration::from_millis(200));
-        geardyn::control::request_interrupt();
+        geardyn::script::run_control::request_interrupt();
     });
     match s.handle("let i = 0; loop { i += 1; }") {
         Outcome::Error(e) => assert!(e.starts_with("error: interrupted by Ctrl-C"), "{e}"),

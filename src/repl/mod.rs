@@ -249,7 +249,7 @@ fn wrap(words: &[String], width: usize) -> String {
 
 /// Run the REPL on the terminal, or on piped standard input when it is not a terminal.
 pub fn run(ctx: Ctx) -> i32 {
-    crate::control::install_ctrlc_handler();
+    crate::script::run_control::install_ctrlc_handler();
     let session = Session::new(ctx);
     if std::io::stdin().is_terminal() {
         terminal(session)

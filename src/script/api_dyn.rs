@@ -5,7 +5,7 @@ use super::api_box::Gearbox;
 use super::api_oned::{stiffness_of, OnedRun};
 use super::api_sweep::torque_of;
 use super::args::{count, engine_err, fail, num, type_of, Opts, RResult};
-use super::{def, getter, warn_call, Ctx};
+use super::{def, getter, run_control, Ctx};
 use crate::series::{fmt_num, Series};
 use crate::solve::dynamics::probes::{Dof, MeshQuantity, MotionKind, Probe, SectionComponent};
 use crate::solve::dynamics::{
@@ -259,20 +259,9 @@ fn run(
 ) -> RResult<Run3d> {
     let sys = b.system()?;
     let params = params_of(b, &sys, map)?;
-    let r = dynamics::simulate(&sys, sweep, &params).map_err(|e| b.located(&e.to_string()))?;
-    for w in &r.warnings {
-        warn_call(ctx, nc, w);
-    }
-    if r.interrupted {
-        warn_call(
-            ctx,
-            nc,
-            &format!(
-                "interrupted by Ctrl-C after {} of {} steps; the results are partial",
-                r.steps, r.planned_steps
-            ),
-        );
-    }
+    let r = dynamics::simulate(&sys, sweep, &params, &run_control::control())
+        .map_err(|e| b.located(&e.to_string()))?;
+    super::api_oned::warn_run(ctx, nc, &r.run);
     let time = Arc::new(r.time());
     Ok(Run3d {
         results: Arc::new(r),
@@ -310,7 +299,7 @@ fn summary(r: &Run3d) -> String {
     let x = &r.results;
     let mut s = format!(
         "3D run ({}): {} steps of {} µs, {} per mesh period at the top speed; {} probes, {} MB recorded\n  time: setup {} s, reduction {} s, factorisation {} s, stepping {} s (probes {} s)",
-        x.reduction.description, x.steps, fmt_num(x.step / 1e-6), fmt_num(x.steps_per_mesh), x.probes.len(), fmt_num(x.recorded_bytes() as f64 / 1e6),
+        x.reduction.description, x.run.steps, fmt_num(x.run.step / 1e-6), fmt_num(x.run.steps_per_mesh), x.probes.len(), fmt_num(x.recorded_bytes() as f64 / 1e6),
         fmt_num(x.timings.setup), fmt_num(x.timings.reduction), fmt_num(x.timings.factorisation), fmt_num(x.timings.stepping), fmt_num(x.timings.probes),
     );
     for m in &x.meshes {
@@ -324,12 +313,7 @@ fn summary(r: &Run3d) -> String {
             fmt_num(100.0 * m.contact_loss_share)
         ));
     }
-    s.push_str(&super::api_oned::stop_notes(
-        x.interrupted,
-        x.steps,
-        x.planned_steps,
-        x.divergence.as_ref(),
-    ));
+    s.push_str(&super::api_oned::stop_note(&x.run));
     s
 }
 
@@ -434,7 +418,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "steps",
         "int",
         "Steps taken.",
-        |r: &mut Run3d| r.results.steps as INT,
+        |r: &mut Run3d| r.results.run.steps as INT,
     );
     getter(
         engine,
@@ -442,7 +426,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "step",
         "number",
         "Time step (s).",
-        |r: &mut Run3d| r.results.step,
+        |r: &mut Run3d| r.results.run.step,
     );
     getter(
         engine,
@@ -450,7 +434,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "interrupted",
         "bool",
         "True when Ctrl-C stopped the run (results partial).",
-        |r: &mut Run3d| r.results.interrupted,
+        |r: &mut Run3d| r.results.run.interrupted,
     );
     getter(
         engine,

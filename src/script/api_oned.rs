@@ -4,12 +4,12 @@
 use super::api_ste::{Ste, SteTab};
 use super::api_sweep::torque_of;
 use super::args::{count, engine_err, fail, floats, num, type_of, Opts, RResult};
-use super::{def, getter, warn_call, Ctx};
+use super::{def, getter, run_control, warn_call, Ctx};
 use crate::geometry::Pair;
 use crate::series::{fmt_num, Series};
 use crate::solve::oned::{
     self, Damping, Excitation, MeshStiffness, OnedModel, OnedParams, OnedResults, Quantity, Record,
-    SteadyResults,
+    RunRecord, SteadyResults,
 };
 use crate::sweep::{SpeedProfile, TorqueProfile};
 use crate::table::PhaseTable;
@@ -222,43 +222,30 @@ pub fn run_summary(r: &OnedRun) -> String {
     let r = &r.results;
     let mut s = format!(
         "1D run: {} steps of {} µs ({} per mesh period at the top speed); static force {} N, max {} N, min {} N, dynamic factor {}; contact loss {} %, back contact {} %",
-        r.steps, fmt_num(r.step / 1e-6), fmt_num(r.steps_per_mesh), fmt_num(r.static_force), fmt_num(r.max_force), fmt_num(r.min_force),
+        r.run.steps, fmt_num(r.run.step / 1e-6), fmt_num(r.run.steps_per_mesh), fmt_num(r.static_force), fmt_num(r.max_force), fmt_num(r.min_force),
         fmt_num(r.dynamic_factor), fmt_num(100.0 * r.contact_loss_share), fmt_num(100.0 * r.back_contact_share),
     );
-    s.push_str(&stop_notes(
-        r.interrupted,
-        r.steps,
-        r.planned_steps,
-        r.divergence.as_ref(),
-    ));
+    s.push_str(&stop_note(&r.run));
     s
 }
 
-/// Summary lines of a run that stopped early (Ctrl-C or divergence), empty for a complete run;
-/// shared by the 1D and 3D results.
-pub fn stop_notes(
-    interrupted: bool,
-    steps: usize,
-    planned: usize,
-    divergence: Option<&crate::solve::Divergence>,
-) -> String {
-    let mut s = String::new();
-    if interrupted {
-        s.push_str(&format!(
-            "\n  interrupted after {steps} of {planned} steps: results are partial"
-        ));
+/// The summary line of a run that stopped early (its [`RunRecord::status`]), empty for a
+/// complete run; shared by the 1D and 3D results.
+pub fn stop_note(run: &RunRecord) -> String {
+    run.status().map(|s| format!("\n  {s}")).unwrap_or_default()
+}
+
+/// Show a run's warnings at the calling line, and its status when a stop request ended it
+/// (a divergence is among the warnings already); shared by the 1D and 3D runs.
+pub fn warn_run(ctx: &Ctx, nc: &NativeCallContext, run: &RunRecord) {
+    for w in &run.warnings {
+        warn_call(ctx, nc, w);
     }
-    if let Some(d) = divergence {
-        s.push_str(&format!(
-            "\n  diverged at t = {} s ({} rpm): {} = {} exceeded {}",
-            fmt_num(d.time),
-            fmt_num(d.speed / RPM),
-            d.quantity,
-            fmt_num(d.value),
-            fmt_num(d.limit)
-        ));
+    if run.interrupted {
+        if let Some(s) = run.status() {
+            warn_call(ctx, nc, &s);
+        }
     }
-    s
 }
 
 /// A series over speed (rad/s) redrawn over speed in rpm, for plots against rpm.
@@ -289,6 +276,14 @@ fn envelope_series(r: &OnedResults, name: &str) -> RResult<Series> {
     let e = &r.envelopes;
     if e.is_empty() {
         return fail("envelope: the run did not record envelopes; run it with record: \"default\" or include \"envelopes\"");
+    }
+    if let Some(s) = name.strip_prefix("deflection_") {
+        let Some((label, _, y)) = e.columns().into_iter().find(|c| c.0 == name) else {
+            return fail(format!("envelope: \"deflection_{s}\" is unknown; use deflection_max, deflection_min or deflection_rms"));
+        };
+        let label = label.replace('_', " ");
+        return Series::new(&label, "m", "speed", "rad/s", e.speed.clone(), y.clone())
+            .map_err(engine_err);
     }
     per_speed(
         &e.speed,
@@ -386,7 +381,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             let settle = o.get("settle_cycles").map(|v| count(v, "steady: settle_cycles", 0)).transpose()?.unwrap_or(200);
             let measure = o.get("measure_cycles").map(|v| count(v, "steady: measure_cycles", 1)).transpose()?.unwrap_or(50);
             let spm = o.get("steps_per_mesh").map(|v| count(v, "steady: steps_per_mesh", 4)).transpose()?.unwrap_or(64);
-            let r = oned::steady(&m, &speeds, settle, measure, spm).map_err(engine_err)?;
+            let r = oned::steady(&m, &speeds, settle, measure, spm, &run_control::control()).map_err(engine_err)?;
             r.warnings.iter().for_each(|w| warn_call(&c, &nc, w));
             Ok(Steady(Arc::new(r)))
         });
@@ -508,7 +503,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "step",
         "number",
         "Time step (s).",
-        |r: &mut OnedRun| r.results.step,
+        |r: &mut OnedRun| r.results.run.step,
     );
     getter(
         engine,
@@ -516,7 +511,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "steps",
         "int",
         "Steps taken.",
-        |r: &mut OnedRun| r.results.steps as INT,
+        |r: &mut OnedRun| r.results.run.steps as INT,
     );
     getter(
         engine,
@@ -524,7 +519,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "interrupted",
         "bool",
         "True when Ctrl-C stopped the run (results partial).",
-        |r: &mut OnedRun| r.results.interrupted,
+        |r: &mut OnedRun| r.results.run.interrupted,
     );
     getter(
         engine,
@@ -532,10 +527,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "diverged",
         "bool",
         "True when the run stopped because the state blew up (results partial).",
-        |r: &mut OnedRun| r.results.divergence.is_some(),
+        |r: &mut OnedRun| r.results.run.divergence.is_some(),
     );
     def(engine, "envelope", &["r: &mut oned_results", "name: string", "series"],
-        "Per-mesh-cycle envelope against pinion speed (rad/s): force_max, force_min, force_rms (N), dte_max, dte_min, dte_rms (m).",
+        "Per-mesh-cycle envelope against pinion speed (rad/s): force_max, force_min, force_rms (N), dte_max, dte_min, dte_rms, deflection_max, deflection_min, deflection_rms (m).",
         |r: &mut OnedRun, name: &str| envelope_series(&r.results, name));
     def(engine, "plot", &["r: &mut oned_results", "what: string", "plot"],
         "Plot a recorded quantity over time (e.g. \"mesh_force\"), or \"envelope\": mesh-force max/min/RMS per mesh cycle against pinion speed (rpm).",
@@ -650,33 +645,8 @@ pub fn run(
     opts: &Map,
 ) -> RResult<OnedRun> {
     let params = params_of(opts)?;
-    let r = oned::simulate(m, sweep, &params).map_err(engine_err)?;
-    for w in &r.warnings {
-        warn_call(ctx, nc, w);
-    }
-    if r.interrupted {
-        warn_call(
-            ctx,
-            nc,
-            &format!(
-                "interrupted by Ctrl-C after {} of {} steps; the results are partial",
-                r.steps, r.planned_steps
-            ),
-        );
-    }
-    if let Some(d) = &r.divergence {
-        warn_call(
-            ctx,
-            nc,
-            &format!(
-                "the run diverged at t = {} s ({} rpm): {} = {}; the results stop there",
-                fmt_num(d.time),
-                fmt_num(d.speed / RPM),
-                d.quantity,
-                fmt_num(d.value)
-            ),
-        );
-    }
+    let r = oned::simulate(m, sweep, &params, &run_control::control()).map_err(engine_err)?;
+    warn_run(ctx, nc, &r.run);
     let time = Arc::new(r.time());
     Ok(OnedRun {
         results: Arc::new(r),

@@ -8,6 +8,7 @@ pub mod args;
 pub mod docs;
 pub mod errors;
 pub mod prelude;
+pub mod run_control;
 pub mod stdlib;
 
 mod api_box;
@@ -187,7 +188,7 @@ pub fn engine(ctx: &Ctx) -> Engine {
     let mut engine = Engine::new();
     engine.set_max_expr_depths(256, 256);
     engine.on_progress(|_| {
-        crate::control::interrupted().then(|| Dynamic::from("interrupted by Ctrl-C"))
+        run_control::interrupted().then(|| Dynamic::from("interrupted by Ctrl-C"))
     });
     prelude::install(&mut engine, ctx);
     engine.set_module_resolver(stdlib::Resolver::new(Arc::clone(ctx)));
@@ -225,7 +226,7 @@ pub fn run_ast(
     scope: &mut Scope,
     ast: &AST,
 ) -> Result<Dynamic, String> {
-    crate::control::clear_interrupt();
+    run_control::clear_interrupt();
     if let Ok(mut slot) = ctx.ast.lock() {
         *slot = Some(Arc::new(ast.clone()));
     }

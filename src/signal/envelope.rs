@@ -12,6 +12,7 @@
 
 use super::{sample_interval, shaft_angle, Reference, SignalError};
 use crate::series::Series;
+use crate::solve::run::Stats;
 use std::f64::consts::PI;
 
 /// Per-cycle statistics of a signal.
@@ -162,15 +163,11 @@ pub fn envelope(
             break;
         }
         let start = i;
-        let (mut hi, mut lo, mut sum, mut sq) = (f64::NEG_INFINITY, f64::INFINITY, 0.0, 0.0);
+        let mut stats = Stats::EMPTY;
         let mut mid_time = f64::NAN;
         let mid = (k as f64 + 0.5) * period;
         while i < n && cycle_of(theta[i]) == k {
-            let v = x[i];
-            hi = hi.max(v);
-            lo = lo.min(v);
-            sum += v;
-            sq += v * v;
+            stats.add(x[i]);
             if mid_time.is_nan() && theta[i] >= mid {
                 mid_time = crossing(i, mid);
             }
@@ -194,10 +191,10 @@ pub fn envelope(
             mid_time
         });
         env.speed.push(period / (t_end - t_start));
-        env.max.push(hi);
-        env.min.push(lo);
-        env.mean.push(sum / m);
-        env.rms.push((sq / m).sqrt());
+        env.max.push(stats.max);
+        env.min.push(stats.min);
+        env.mean.push(stats.mean(m));
+        env.rms.push(stats.rms(m));
     }
     Ok(env)
 }

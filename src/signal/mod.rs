@@ -128,7 +128,7 @@ pub enum SignalError {
         /// What is missing, one sentence.
         detail: String,
     },
-    /// Ctrl-C was pressed during the analysis.
+    /// A stop was requested (e.g. Ctrl-C) during the analysis.
     #[error("{0}: interrupted")]
     Interrupted(&'static str),
     /// A window name was not recognised.
@@ -261,7 +261,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             what: "spectrogram of a 2 M-sample chirp, Hann 4096, 50 % overlap",
             target: Some(0.5),
             run: Box::new(move || match bench_chirp() {
-                Some(chirp) => match stft::spectrogram(chirp, &params) {
+                Some(chirp) => match stft::spectrogram(chirp, &params, &crate::control::Control::none()) {
                     Ok(s) => format!("{} frames × {} bins", s.frames(), s.bins()),
                     Err(e) => format!("error: {e}"),
                 },
@@ -274,7 +274,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             target: Some(0.5),
             run: Box::new(move || {
                 let Some(chirp) = bench_chirp() else { return "error: no test signal".into() };
-                let svg = stft::spectrogram(chirp, &db)
+                let svg = stft::spectrogram(chirp, &db, &crate::control::Control::none())
                     .and_then(|s| s.grid(stft::XAxis::Time))
                     .map_err(|e| e.to_string())
                     .and_then(|g| crate::plot::heatmap::render(&g, &Default::default()).map_err(|e| e.to_string()));
@@ -290,7 +290,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             target: None,
             run: Box::new(|| {
                 let Some((probe, speed)) = bench_runup() else { return "error: no test signal".into() };
-                match order::track_orders(probe, Reference::Speed(speed), &[28.0, 56.0], &Default::default()) {
+                match order::track_orders(probe, Reference::Speed(speed), &[28.0, 56.0], &Default::default(), &crate::control::Control::none()) {
                     Ok(t) => format!("{} blocks", t[0].values.len()),
                     Err(e) => format!("error: {e}"),
                 }
@@ -303,7 +303,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             run: Box::new(|| {
                 let Some((probe, speed)) = bench_runup() else { return "error: no test signal".into() };
                 let p = order::OrderParams { max_order: Some(100.0), ..Default::default() };
-                match order::order_map(probe, Reference::Speed(speed), &p) {
+                match order::order_map(probe, Reference::Speed(speed), &p, &crate::control::Control::none()) {
                     Ok(m) => format!("{} blocks × {} orders, {} samples/rev", m.speed.len(), m.order.len(), m.samples_per_rev),
                     Err(e) => format!("error: {e}"),
                 }

@@ -23,6 +23,7 @@
 use super::fft::{check_db_reference, to_db, SpectrumKind};
 use super::window::{gains, Window};
 use super::{sample_interval, shaft_angle, Reference, SignalError};
+use crate::control::Control;
 use crate::series::Series;
 use rayon::prelude::*;
 use realfft::num_complex::Complex;
@@ -161,11 +162,13 @@ fn too_short(signal: &Series, span: f64, revolutions: usize) -> SignalError {
 /// the Hann window takes to zero with its slope at both ends, so it is accurate to roundoff for
 /// orders well below the Nyquist order at the top speed, and it costs O(samples × orders).
 /// Power is A²/(2·ENBW) with the window's ENBW in bins (the same energy correction as a spectrum).
+/// `control`'s stop token is polled before each block (a stop returns [`SignalError::Interrupted`]).
 pub fn track_orders(
     signal: &Series,
     reference: Reference<'_>,
     orders: &[f64],
     params: &OrderParams,
+    control: &Control,
 ) -> Result<Vec<OrderTrack>, SignalError> {
     if let Some(&o) = orders.iter().find(|o| !(o.is_finite() && **o > 0.0)) {
         return Err(SignalError::OutOfRange {
@@ -219,7 +222,7 @@ pub fn track_orders(
         .map_init(
             || vec![Complex::new(0.0, 0.0); orders.len()],
             |acc, b| {
-                if crate::control::interrupted() {
+                if control.is_stopped() {
                     return Err(SignalError::Interrupted("order tracking"));
                 }
                 let a0 = start + b as f64 * hop_angle;
@@ -332,7 +335,7 @@ mod tests {
             ..Default::default()
         };
         let tracks =
-            track_orders(&s, Reference::Speed(&speed), &[28.0, 56.0, 2.0], &params).unwrap();
+            track_orders(&s, Reference::Speed(&speed), &[28.0, 56.0, 2.0], &params, &Control::none()).unwrap();
         let mut worst = [0.0f64; 3];
         for (b, &w) in tracks[0].speed.iter().enumerate() {
             let expected = [amp28(w), 0.5, 0.2];
@@ -375,8 +378,8 @@ mod tests {
             revolutions: 4,
             ..Default::default()
         };
-        let a = track_orders(&s, Reference::Speed(&speed), &[28.0], &p).unwrap();
-        let b = track_orders(&s, Reference::Angle(&angle), &[28.0], &p).unwrap();
+        let a = track_orders(&s, Reference::Speed(&speed), &[28.0], &p, &Control::none()).unwrap();
+        let b = track_orders(&s, Reference::Angle(&angle), &[28.0], &p, &Control::none()).unwrap();
         for (x, y) in a[0].values.iter().zip(&b[0].values) {
             assert!((x - y).abs() < 1e-9);
         }
@@ -389,7 +392,7 @@ mod tests {
                 kind: SpectrumKind::Rms,
                 ..p.clone()
             },
-        )
+        &Control::none(), )
         .unwrap();
         let pow = track_orders(
             &s,
@@ -399,16 +402,16 @@ mod tests {
                 kind: SpectrumKind::Power,
                 ..p.clone()
             },
-        )
+        &Control::none(), )
         .unwrap();
         for ((a, r), q) in a[0].values.iter().zip(&rms[0].values).zip(&pow[0].values) {
             assert!((r - a / 2f64.sqrt()).abs() < 1e-12);
             assert!((q - a * a / 3.0).abs() < 1e-9 * q);
         }
-        assert!(track_orders(&s, Reference::Speed(&speed), &[0.0], &p).is_err());
+        assert!(track_orders(&s, Reference::Speed(&speed), &[0.0], &p, &Control::none()).is_err());
         // Order 2000 at 3000 rpm is 100 kHz, above the 25 kHz Nyquist frequency: refused.
         assert!(matches!(
-            track_orders(&s, Reference::Speed(&speed), &[2000.0], &p),
+            track_orders(&s, Reference::Speed(&speed), &[2000.0], &p, &Control::none()),
             Err(SignalError::OutOfRange { .. })
         ));
         let long = OrderParams {
@@ -416,12 +419,12 @@ mod tests {
             ..Default::default()
         };
         assert!(matches!(
-            track_orders(&s, Reference::Speed(&speed), &[28.0], &long),
+            track_orders(&s, Reference::Speed(&speed), &[28.0], &long, &Control::none()),
             Err(SignalError::Insufficient { .. })
         ));
         let short_ref = Series::time("speed", "rad/s", vec![0.0, 1.0], vec![100.0, 100.0]).unwrap();
         assert!(matches!(
-            track_orders(&s, Reference::Speed(&short_ref), &[28.0], &p),
+            track_orders(&s, Reference::Speed(&short_ref), &[28.0], &p, &Control::none()),
             Err(SignalError::ReferenceSpan { .. })
         ));
     }

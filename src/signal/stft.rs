@@ -15,6 +15,7 @@
 use super::fft::{check_db_reference, windowed, BinScale, SpectrumKind};
 use super::window::{gains, Window};
 use super::{lerp_at, sample_interval, Grid, SignalError};
+use crate::control::Control;
 use crate::series::Series;
 use crate::units::RPM;
 use rayon::prelude::*;
@@ -126,10 +127,12 @@ pub fn mesh_orders(teeth: f64, count: usize) -> Vec<f64> {
     (1..=count).map(|k| k as f64 * teeth).collect()
 }
 
-/// Spectrogram of `signal` (time in s).
+/// Spectrogram of `signal` (time in s); `control`'s stop token is polled before each frame
+/// (a stop returns [`SignalError::Interrupted`]).
 pub fn spectrogram(
     signal: &Series,
     params: &SpectrogramParams,
+    control: &Control,
 ) -> Result<Spectrogram, SignalError> {
     let dt = sample_interval(signal, 8)?;
     let fs = 1.0 / dt;
@@ -196,7 +199,7 @@ pub fn spectrogram(
             )
         },
         |(input, output, scratch), (i, row)| {
-            if crate::control::interrupted() {
+            if control.is_stopped() {
                 return Err(SignalError::Interrupted("spectrogram"));
             }
             let start = i * hop;
@@ -465,7 +468,7 @@ mod tests {
             overlap: 0.75,
             ..Default::default()
         };
-        let sg = spectrogram(&s, &p).unwrap();
+        let sg = spectrogram(&s, &p, &Control::none()).unwrap();
         let df = sg.resolution();
         assert_eq!(df, 16.0);
         assert_eq!(sg.frames(), 1 + (s.len() - 512) / 128);
@@ -494,7 +497,7 @@ mod tests {
             overlap: 0.0,
             ..Default::default()
         };
-        let sg = spectrogram(&s, &p).unwrap();
+        let sg = spectrogram(&s, &p, &Control::none()).unwrap();
         assert_eq!(sg.frame_length, 256);
         assert_eq!(sg.hop, 256);
         // 1000/256 Hz bins up to 200 Hz: floor(200·0.256) + 1 = 52 bins.
@@ -506,7 +509,7 @@ mod tests {
             length: FrameLength::Samples(256),
             ..Default::default()
         };
-        assert!(spectrogram(&s, &ok).is_ok());
+        assert!(spectrogram(&s, &ok, &Control::none()).is_ok());
         for (bad, msg) in [
             (
                 SpectrogramParams {
@@ -544,7 +547,7 @@ mod tests {
                 "spectrogram: f_max 0 is outside 3.90625–500 Hz (one bin to Nyquist)",
             ),
         ] {
-            assert_eq!(spectrogram(&s, &bad).unwrap_err().to_string(), msg);
+            assert_eq!(spectrogram(&s, &bad, &Control::none()).unwrap_err().to_string(), msg);
         }
     }
 
@@ -575,7 +578,7 @@ mod tests {
                 length: FrameLength::Samples(1024),
                 ..Default::default()
             },
-        )
+        &Control::none(), )
         .unwrap()
         .with_speed(&speed)
         .unwrap();
@@ -603,7 +606,7 @@ mod tests {
         gd.validate().unwrap();
         assert_eq!(gd.values[..gd.ny()], g.values[(g.nx() - 1) * g.ny()..]);
         // No speed: a clear error, not a panic.
-        let plain = spectrogram(&s, &SpectrogramParams::default()).unwrap();
+        let plain = spectrogram(&s, &SpectrogramParams::default(), &Control::none()).unwrap();
         assert!(plain.grid(XAxis::Speed).is_err());
         assert!(plain.grid(XAxis::Time).is_ok());
     }

@@ -1,5 +1,6 @@
 //! Tests of the heatmap, line-chart and waterfall renderers.
 
+use crate::control::Control;
 use super::lines::*;
 use super::svg::{nice_ticks, tick_label};
 use super::waterfall::*;
@@ -48,7 +49,7 @@ fn runup_sg() -> crate::signal::stft::Spectrogram {
         f_max: Some(3000.0),
         ..Default::default()
     };
-    spectrogram(&s, &params)
+    spectrogram(&s, &params, &Control::none())
         .unwrap()
         .with_speed(&speed)
         .unwrap()
@@ -177,7 +178,7 @@ fn a_two_million_sample_spectrogram_stays_under_two_megabytes() {
             db_reference: Some(1.0),
             ..Default::default()
         },
-    )
+    &Control::none(), )
     .unwrap();
     assert!(sg.frames() > 900 && sg.bins() == 2049);
     let svg = render(
@@ -388,7 +389,7 @@ fn order_map_renders_over_speed_and_order() {
         max_order: Some(20.0),
         ..Default::default()
     };
-    let grid = order_map(&s, Reference::Speed(&speed), &params)
+    let grid = order_map(&s, Reference::Speed(&speed), &params, &Control::none())
         .unwrap()
         .grid()
         .unwrap();

@@ -2,6 +2,7 @@
 //! and one FFT (see the [`super`] module doc).
 
 use super::{too_short, validate, OrderParams, MAX_SAMPLES_PER_REV};
+use crate::control::Control;
 use crate::series::Series;
 use crate::signal::fft::{windowed, BinScale};
 use crate::signal::window::gains;
@@ -173,11 +174,13 @@ impl Plan {
     }
 }
 
-/// Order map of `signal`: every order up to `params.max_order` for every block.
+/// Order map of `signal`: every order up to `params.max_order` for every block; `control`'s stop
+/// token is polled before each block (a stop returns [`SignalError::Interrupted`]).
 pub fn order_map(
     signal: &Series,
     reference: Reference<'_>,
     params: &OrderParams,
+    control: &Control,
 ) -> Result<OrderMap, SignalError> {
     if let Some(m) = params.max_order {
         if !(m.is_finite() && m > 0.0) {
@@ -213,7 +216,7 @@ pub fn order_map(
                 )
             },
             |(raw, input, output, scratch), b| {
-                if crate::control::interrupted() {
+                if control.is_stopped() {
                     return Err(SignalError::Interrupted("order map"));
                 }
                 let (t, speed) = p.resample(x, b, raw);
@@ -261,8 +264,8 @@ mod tests {
             max_order: Some(64.0),
             ..Default::default()
         };
-        let map = order_map(&s, Reference::Speed(&speed), &params).unwrap();
-        let tracks = track_orders(&s, Reference::Speed(&speed), &[28.0], &params).unwrap();
+        let map = order_map(&s, Reference::Speed(&speed), &params, &Control::none()).unwrap();
+        let tracks = track_orders(&s, Reference::Speed(&speed), &[28.0], &params, &Control::none()).unwrap();
         let no = map.order.len();
         assert_eq!(no, 257);
         assert_eq!(map.speed.len(), tracks[0].speed.len());

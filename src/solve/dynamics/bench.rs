@@ -104,6 +104,7 @@ fn full_reference() -> &'static Result<Vec<f64>, String> {
             &paper_gearbox_system(),
             &paper_sweep(),
             &paper_params(Reduction::Full),
+            &crate::control::Control::none(),
         )
         .map(|r| r.probes[0].values.clone())
         .map_err(|e| e.to_string())
@@ -116,8 +117,8 @@ fn note(sys: &System, r: &super::DynamicsResults) -> String {
         "{} DOFs → {} coords, {} steps, {:.2} µs/step; setup {:.3} s, reduction {:.3} s, factorisation {:.4} s, stepping {:.2} s (probes ≈ {:.2} s); {:.0} MB recorded; dynamic factor {:.4}",
         sys.n_dof,
         r.reduction.kept,
-        r.steps,
-        1e6 * t.stepping / r.steps.max(1) as f64,
+        r.run.steps,
+        1e6 * t.stepping / r.run.steps.max(1) as f64,
         t.setup,
         t.reduction,
         t.factorisation,
@@ -138,7 +139,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             target: Some(10.0),
             run: Box::new(|| {
                 let sys = paper_gearbox_system();
-                match simulate(&sys, &paper_sweep(), &paper_params(Reduction::Full)) {
+                match simulate(&sys, &paper_sweep(), &paper_params(Reduction::Full), &crate::control::Control::none()) {
                     Ok(r) => note(&sys, &r),
                     Err(e) => format!("error: {e}"),
                 }
@@ -150,7 +151,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             target: Some(1.0),
             run: Box::new(|| {
                 let sys = paper_gearbox_system();
-                match simulate(&sys, &paper_sweep(), &paper_params(Reduction::Cutoff(20_000.0))) {
+                match simulate(&sys, &paper_sweep(), &paper_params(Reduction::Cutoff(20_000.0)), &crate::control::Control::none()) {
                     Ok(r) => {
                         let cmp = match full_reference() {
                             Ok(f) => {
@@ -183,11 +184,11 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                     for red in [Reduction::Full, Reduction::Cutoff(20_000.0)] {
                         let mut p = paper_params(red);
                         p.steps_per_mesh = 32.0 * 15000.0 / 1700.0;
-                        match simulate(&sys, &sweep, &p) {
+                        match simulate(&sys, &sweep, &p, &crate::control::Control::none()) {
                             Ok(r) => cells.push(format!(
                                 "{} coords {:.2} µs/step (factor {:.4} s, modes {:.3} s)",
                                 r.reduction.kept,
-                                1e6 * r.timings.stepping / r.steps.max(1) as f64,
+                                1e6 * r.timings.stepping / r.run.steps.max(1) as f64,
                                 r.timings.factorisation,
                                 r.timings.reduction
                             )),

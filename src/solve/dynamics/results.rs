@@ -45,60 +45,8 @@ pub struct MeshSummary {
     pub cycles: f64,
 }
 
-/// Per-mesh-cycle envelopes of one mesh: one entry per completed mesh cycle, from every step.
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct MeshEnvelopes {
-    /// Mesh name.
-    pub name: String,
-    /// Mean time of the cycle's steps (s).
-    pub time: Vec<f64>,
-    /// Mean input speed over the cycle (rad/s).
-    pub speed: Vec<f64>,
-    /// Largest total mesh force in the cycle (N).
-    pub force_max: Vec<f64>,
-    /// Smallest total mesh force in the cycle (N).
-    pub force_min: Vec<f64>,
-    /// RMS of the total mesh force over the cycle, mean included (N).
-    pub force_rms: Vec<f64>,
-    /// Largest mesh deflection δ in the cycle (m).
-    pub deflection_max: Vec<f64>,
-    /// Smallest mesh deflection δ in the cycle (m).
-    pub deflection_min: Vec<f64>,
-}
-
-impl MeshEnvelopes {
-    /// Number of completed cycles.
-    pub fn len(&self) -> usize {
-        self.speed.len()
-    }
-
-    /// True when no cycle was completed (or envelopes were not asked for).
-    pub fn is_empty(&self) -> bool {
-        self.speed.is_empty()
-    }
-
-    /// The five envelopes as series over the input speed (rad/s).
-    pub fn series(&self) -> Vec<Series> {
-        let x = Arc::new(self.speed.clone());
-        let mk = |what: &str, unit: &str, y: &Vec<f64>| Series {
-            name: format!("{what} `{}`", self.name),
-            unit: unit.to_string(),
-            x_name: "speed".into(),
-            x_unit: "rad/s".into(),
-            x: x.clone(),
-            y: Arc::new(y.clone()),
-        };
-        vec![
-            mk("mesh force max", "N", &self.force_max),
-            mk("mesh force min", "N", &self.force_min),
-            mk("mesh force rms", "N", &self.force_rms),
-            mk("deflection max", "m", &self.deflection_max),
-            mk("deflection min", "m", &self.deflection_min),
-        ]
-    }
-}
-
-pub use crate::solve::Divergence;
+pub use crate::solve::run::MeshEnvelopes;
+pub use crate::solve::{Divergence, RunRecord};
 
 /// Wall times of the run's stages (s).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -137,16 +85,9 @@ pub struct ReductionInfo {
 /// Results of a 3D run ([`super::simulate`]).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct DynamicsResults {
-    /// Time step (s).
-    pub step: f64,
-    /// Steps taken (fewer than planned when interrupted or diverged).
-    pub steps: usize,
-    /// Steps planned for the whole run.
-    pub planned_steps: usize,
-    /// Steps per period of the fastest mesh at the top speed.
-    pub steps_per_mesh: f64,
-    /// A sample is recorded every `every` steps.
-    pub every: usize,
+    /// Step, step counts, decimation, warnings and how the run stopped.
+    #[serde(flatten)]
+    pub run: RunRecord,
     /// Input shaft speed at the samples (rad/s).
     pub speed: Vec<f64>,
     /// Recorded probes.
@@ -159,34 +100,23 @@ pub struct DynamicsResults {
     pub timings: Timings,
     /// What the integrated model is.
     pub reduction: ReductionInfo,
-    /// Warnings (coarse step, divergence, …).
-    pub warnings: Vec<String>,
-    /// True when stopped by the interrupt flag (partial results).
-    pub interrupted: bool,
-    /// Set when the state diverged (partial results).
-    pub divergence: Option<Divergence>,
 }
 
 impl DynamicsResults {
     /// Number of recorded samples per probe.
     pub fn samples(&self) -> usize {
-        self.speed.len()
+        self.run.samples()
     }
 
     /// Times of the samples (s).
     pub fn time(&self) -> Vec<f64> {
-        let h = self.step * self.every as f64;
-        (0..self.samples()).map(|i| i as f64 * h).collect()
+        self.run.time()
     }
 
     /// Bytes held by the recorded samples and envelopes.
     pub fn recorded_bytes(&self) -> usize {
         8 * self.samples() * (self.probes.len() + 1)
-            + self
-                .envelopes
-                .iter()
-                .map(|e| 7 * 8 * e.len())
-                .sum::<usize>()
+            + self.envelopes.iter().map(|e| e.bytes()).sum::<usize>()
     }
 
     /// Index of the probe named `name`.
@@ -302,56 +232,4 @@ pub fn compare_with_oned(
         peak_speed_1d,
         peak_speed_3d,
     })
-}
-
-/// Running max/min/sum of squares of one mesh over one mesh cycle.
-#[derive(Clone, Copy)]
-pub(crate) struct Cycle {
-    n: f64,
-    t: f64,
-    w: f64,
-    fmax: f64,
-    fmin: f64,
-    fsq: f64,
-    xmax: f64,
-    xmin: f64,
-}
-
-impl Cycle {
-    pub(crate) const EMPTY: Cycle = Cycle {
-        n: 0.0,
-        t: 0.0,
-        w: 0.0,
-        fmax: f64::NEG_INFINITY,
-        fmin: f64::INFINITY,
-        fsq: 0.0,
-        xmax: f64::NEG_INFINITY,
-        xmin: f64::INFINITY,
-    };
-
-    #[inline(always)]
-    pub(crate) fn add(&mut self, t: f64, w: f64, f: f64, x: f64) {
-        self.n += 1.0;
-        self.t += t;
-        self.w += w;
-        self.fmax = self.fmax.max(f);
-        self.fmin = self.fmin.min(f);
-        self.fsq += f * f;
-        self.xmax = self.xmax.max(x);
-        self.xmin = self.xmin.min(x);
-    }
-
-    /// Append the cycle to `env` (within the reserved capacity).
-    pub(crate) fn close(&self, env: &mut MeshEnvelopes) {
-        if self.n == 0.0 || env.time.len() == env.time.capacity() {
-            return;
-        }
-        env.time.push(self.t / self.n);
-        env.speed.push(self.w / self.n);
-        env.force_max.push(self.fmax);
-        env.force_min.push(self.fmin);
-        env.force_rms.push((self.fsq / self.n).sqrt());
-        env.deflection_max.push(self.xmax);
-        env.deflection_min.push(self.xmin);
-    }
 }

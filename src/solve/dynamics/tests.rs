@@ -1,6 +1,7 @@
 //! Tests of the 3D integrator against independent references (dense solves, Newmark theory,
 //! the statics solver, the 1D model, the full model).
 
+use crate::control::Control;
 use super::*;
 use crate::fe::sparse::to_dense;
 use crate::fe::{assemble, System};
@@ -100,9 +101,9 @@ fn sherman_morrison_step_equals_direct_dense_solve() {
         speed: 100.0 * RPM,
         duration: 1e-5,
     };
-    let r = simulate(&sys, &sweep, &params).unwrap();
-    assert_eq!(r.steps, 1);
-    let dt = r.step;
+    let r = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
+    assert_eq!(r.run.steps, 1);
+    let dt = r.run.step;
     let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
     let kd = to_dense(&sys.stiffness);
     let md = to_dense(&sys.mass);
@@ -184,14 +185,14 @@ fn energy_is_conserved_over_1e5_steps() {
         every: 10,
         ..DynamicsParams::default()
     };
-    let r = simulate(&sys, &sweep, &params).unwrap();
-    assert!(r.steps >= 100_000, "{}", r.steps);
+    let r = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
+    assert!(r.run.steps >= 100_000, "{}", r.run.steps);
     let e = &r.probes[0].values;
     let e0 = e[0];
     let drift = e.iter().fold(0.0f64, |a, v| a.max((v - e0).abs())) / e0;
     eprintln!(
         "energy: {} steps, E0 = {e0:.6e} J, max relative drift {drift:.2e}",
-        r.steps
+        r.run.steps
     );
     assert!(drift < 1e-10, "drift {drift:e}");
     // The run is not trivial: the mesh oscillates through zero deflection into back contact.
@@ -227,16 +228,16 @@ fn free_mode_period_matches_eigenfrequency_with_newmark_elongation() {
         },
         ..DynamicsParams::default()
     };
-    let r = simulate(&sys, &sweep, &params).unwrap();
+    let r = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
     let x = &r.probes[0].values;
     let (mut num, mut den) = (0.0, 0.0);
     for k in 1..x.len() - 1 {
         num += x[k] * (x[k + 1] + x[k - 1]);
         den += 2.0 * x[k] * x[k];
     }
-    let big_omega = (num / den).acos() / r.step;
+    let big_omega = (num / den).acos() / r.run.step;
     let measured = omega / big_omega;
-    let wdt = omega * r.step;
+    let wdt = omega * r.run.step;
     let theory = (wdt / 2.0) / (wdt / 2.0).atan();
     eprintln!(
         "mode {:.2} Hz ({}), ωΔt = {wdt:.4}: T̄/T measured {measured:.9}, theory {theory:.9}",
@@ -277,7 +278,7 @@ fn modal_damping_decays_a_mode_as_the_discrete_damped_oscillator() {
             },
             ..DynamicsParams::default()
         };
-        let r = simulate(&sys, &sweep, &params).unwrap();
+        let r = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
         let x = &r.probes[0].values;
         // Normal equations of x_{k+1} = s x_k − p x_{k−1}.
         let (mut a11, mut a12, mut a22, mut b1, mut b2) = (0.0, 0.0, 0.0, 0.0, 0.0);
@@ -292,7 +293,7 @@ fn modal_damping_decays_a_mode_as_the_discrete_damped_oscillator() {
         let det = a11 * a22 - a12 * a12;
         let s = (b1 * a22 - b2 * a12) / det;
         let p = (a11 * b2 - a12 * b1) / det;
-        let om = omega * r.step;
+        let om = omega * r.run.step;
         let den = 1.0 + zeta * om + om * om / 4.0;
         let (s_th, p_th) = (
             2.0 * (1.0 - om * om / 4.0) / den,

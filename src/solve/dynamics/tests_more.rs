@@ -1,5 +1,6 @@
 //! Tests against the 1D model, the statics solver and the full model, and of multi-mesh trains.
 
+use crate::control::Control;
 use super::tests::{all_dofs, dense_solve, matvec, small_spec, sys_of};
 use super::*;
 use crate::fe::sparse::to_dense;
@@ -46,7 +47,7 @@ fn very_slow_runup_follows_the_static_solution() {
         every: 50,
         ..DynamicsParams::default()
     };
-    let r = simulate(&sys, &sweep, &params).unwrap();
+    let r = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
     let cos2 = 1.0 - sys.meshes[0].geometry.normal[2].powi(2);
     let times = r.time();
     let mut worst = 0.0f64;
@@ -87,8 +88,8 @@ fn reduced_model_matches_the_full_model_on_mesh_force() {
         to: 8000.0 * RPM,
         duration: 0.1,
     };
-    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full)).unwrap();
-    let red = simulate(&sys, &sweep, &paper_params(Reduction::Cutoff(20_000.0))).unwrap();
+    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full), &Control::none()).unwrap();
+    let red = simulate(&sys, &sweep, &paper_params(Reduction::Cutoff(20_000.0)), &Control::none()).unwrap();
     let fs = full.meshes[0].static_force;
     let (a, b) = (&full.probes[0].values, &red.probes[0].values);
     let err = a
@@ -236,8 +237,8 @@ fn two_mesh_train_phases_advance_at_their_own_rates() {
         ],
         ..DynamicsParams::default()
     };
-    let r = simulate(&sys, &sweep, &params).unwrap();
-    assert!(r.divergence.is_none() && !r.interrupted);
+    let r = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
+    assert!(r.run.divergence.is_none() && !r.run.interrupted);
     let unwrap = |p: &[f64]| {
         let mut turns = 0.0;
         let mut out = vec![p[0]];
@@ -253,7 +254,7 @@ fn two_mesh_train_phases_advance_at_their_own_rates() {
     let rate = c2.last().unwrap() / c1.last().unwrap();
     eprintln!(
         "two-mesh train: {} steps, cycles {:.3} and {:.3}, ratio {rate:.12} (20/53 = {:.12})",
-        r.steps,
+        r.run.steps,
         c1.last().unwrap(),
         c2.last().unwrap(),
         20.0 / 53.0
@@ -350,13 +351,13 @@ fn woodbury_step_with_branch_change_equals_direct_dense_solve() {
         speed: 100.0 * RPM,
         duration: dt_target,
     };
-    let r = simulate(&sys0, &sweep, &params).unwrap();
-    assert_eq!(r.steps, 1);
+    let r = simulate(&sys0, &sweep, &params, &Control::none()).unwrap();
+    assert_eq!(r.run.steps, 1);
     let st0: Vec<f64> = r.probes[n..].iter().map(|p| p.values[0]).collect();
     let st1: Vec<f64> = r.probes[n..].iter().map(|p| p.values[1]).collect();
     assert_eq!(st0, vec![1.0, 0.0]);
     assert_eq!(st1, vec![1.0, 1.0], "mesh s2 closes its gap in the step");
-    let dt = r.step;
+    let dt = r.run.step;
     let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
     let (kd, md, cd) = (
         to_dense(&sys0.stiffness),
@@ -433,7 +434,7 @@ fn two_stage_helical_train_reduced_matches_full() {
             reduction,
             ..DynamicsParams::default()
         };
-        simulate(&sys, &sweep, &p).unwrap()
+        simulate(&sys, &sweep, &p, &Control::none()).unwrap()
     };
     let (full, red) = (run(Reduction::Full), run(Reduction::Cutoff(20_000.0)));
     for j in 0..2 {
@@ -451,8 +452,8 @@ fn two_stage_helical_train_reduced_matches_full() {
         assert!(fs > 0.0 && err < 0.01, "{err}");
     }
     assert!(
-        full.warnings.iter().all(|w| !w.contains("back flanks")),
+        full.run.warnings.iter().all(|w| !w.contains("back flanks")),
         "{:?}",
-        full.warnings
+        full.run.warnings
     );
 }

@@ -1,5 +1,6 @@
 //! The 3D model against the 1D model (`crate::solve::oned`) on very stiff shafts and bearings.
 
+use crate::control::Control;
 use super::tests::sys_of;
 use super::*;
 use crate::fe::sparse::to_dense;
@@ -124,7 +125,7 @@ fn compare_with(
         steps_per_mesh: spm,
         ..OnedParams::default()
     };
-    let r1d = oned::simulate(&model, sweep, &p1).unwrap();
+    let r1d = oned::simulate(&model, sweep, &p1, &Control::none()).unwrap();
     // 3D initial state: static with the phase-0 stiffness (the 1D model's start).
     let mut s0 = sys.clone();
     s0.meshes[0].mesh_stiffness = table.eval(0.0, 100.0) / cos2;
@@ -154,9 +155,9 @@ fn compare_with(
         },
         ..DynamicsParams::default()
     };
-    let r3d = simulate(&sys, sweep, &params).unwrap();
-    assert_eq!(r3d.steps, r1d.steps);
-    assert!((r3d.step - r1d.step).abs() < 1e-15);
+    let r3d = simulate(&sys, sweep, &params, &Control::none()).unwrap();
+    assert_eq!(r3d.run.steps, r1d.run.steps);
+    assert!((r3d.run.step - r1d.run.step).abs() < 1e-15);
     let fs = 100.0 / r1;
     let cb = cos2.sqrt();
     let ferr = r1d
@@ -181,7 +182,7 @@ fn compare_with(
     eprintln!(
         "1D vs 3D (β_b = {:.2}°): {} steps, m_eq = {:.4} kg, max |ΔF|/F_static = {ferr:.3e}, max |ΔDTE|/DTE_static = {derr:.3e}, 1D dynamic factor {df:.5}",
         cos2.sqrt().acos() / DEG,
-        r3d.steps,
+        r3d.run.steps,
         model.equivalent_mass()
     );
     (
@@ -291,7 +292,7 @@ fn ste_excitation_equals_the_1d_model() {
         record: oned::Record::forces_and_dte(),
         ..OnedParams::default()
     };
-    let r1d = oned::simulate(&model, &sweep, &p1).unwrap();
+    let r1d = oned::simulate(&model, &sweep, &p1, &Control::none()).unwrap();
     let cos2 = 1.0 - sys.meshes[0].geometry.normal[2].powi(2);
     let cb = cos2.sqrt();
     // Start: static with k̄, the pinion rolled by e(0) and turning at ė(0) (normal frame).
@@ -328,8 +329,8 @@ fn ste_excitation_equals_the_1d_model() {
         },
         ..DynamicsParams::default()
     };
-    let r3d = simulate(&sys, &sweep, &params).unwrap();
-    assert_eq!(r3d.steps, r1d.steps);
+    let r3d = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
+    assert_eq!(r3d.run.steps, r1d.run.steps);
     let fs = 100.0 / r1;
     let ferr = r1d
         .mesh_force

@@ -1,33 +1,36 @@
 //! Tests of run control (stop request, divergence), probes against statics, and input errors.
 
-use super::newmark::simulate_until;
+use crate::control::{Control, StopToken};
 use super::tests::{small_spec, sys_of};
 use super::*;
 use crate::solve::oned::MeshStiffness;
 use crate::sweep::SpeedProfile;
 use crate::units::{MM, RPM};
-use std::cell::Cell;
 
-/// A stop request after the third poll (3 × 4096 steps) ends the run there with everything
+/// A stop request from the progress callback at the third report (3 × 4096 steps) ends the run there with everything
 /// recorded so far; the summaries cover exactly the steps taken.
 #[test]
 fn stop_request_keeps_the_partial_result() {
     let sys = sys_of(&small_spec());
-    let polls = Cell::new(0);
-    let stop = || {
-        polls.set(polls.get() + 1);
-        polls.get() >= 3
-    };
+    let token = StopToken::new();
+    let stopper = token.clone();
+    let control = Control::none()
+        .with_stop(token)
+        .with_progress_fn(move |_, done, _| {
+            if done >= 3 * 4096 {
+                stopper.stop();
+            }
+        });
     let sweep = SpeedProfile::Constant {
         speed: 3000.0 * RPM,
         duration: 1.0,
     };
-    let r = simulate_until(&sys, &sweep, &DynamicsParams::default(), &stop).unwrap();
-    assert!(r.interrupted);
-    assert_eq!(r.steps, 3 * 4096);
-    assert!(r.planned_steps > r.steps);
-    assert_eq!(r.samples(), r.steps + 1);
-    assert!(r.probes.iter().all(|p| p.values.len() == r.steps + 1));
+    let r = simulate(&sys, &sweep, &DynamicsParams::default(), &control).unwrap();
+    assert!(r.run.interrupted);
+    assert_eq!(r.run.steps, 3 * 4096);
+    assert!(r.run.planned_steps > r.run.steps);
+    assert_eq!(r.samples(), r.run.steps + 1);
+    assert!(r.probes.iter().all(|p| p.values.len() == r.run.steps + 1));
     assert!(r.meshes[0].max_force > 0.0);
 }
 
@@ -59,17 +62,17 @@ fn parametric_instability_stops_as_divergence() {
         meshes: vec![MeshLaw::table(table)],
         ..DynamicsParams::default()
     };
-    let r = simulate(&sys, &sweep, &params).unwrap();
-    let d = r.divergence.as_ref().expect("the run diverges");
+    let r = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
+    let d = r.run.divergence.as_ref().expect("the run diverges");
     eprintln!(
         "divergence at t = {:.4e} s after {} steps: {} = {:.3e} m (limit {:.3e} m)",
-        d.time, r.steps, d.quantity, d.value, d.limit
+        d.time, r.run.steps, d.quantity, d.value, d.limit
     );
     assert_eq!(d.quantity, "deflection of mesh `pair`");
-    assert!(d.time < 0.05 && r.steps < r.planned_steps);
+    assert!(d.time < 0.05 && r.run.steps < r.run.planned_steps);
     assert!((d.speed - speed).abs() < 1e-9 * speed);
-    assert_eq!(r.probes[0].values.len(), r.steps + 1);
-    assert!(r.warnings.iter().any(|w| w.contains("diverged")));
+    assert_eq!(r.probes[0].values.len(), r.run.steps + 1);
+    assert!(r.run.warnings.iter().any(|w| w.contains("diverged")));
 }
 
 /// Probes against the statics solver in a quasi-static run (constant stiffness, constant speed,
@@ -128,7 +131,7 @@ fn probes_equal_the_static_section_forces_and_reactions() {
         speed: 100.0 * RPM,
         duration: 0.02,
     };
-    let r = simulate(&sys, &sweep, &params).unwrap();
+    let r = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
     let last = |i: usize| *r.probes[i].values.last().unwrap();
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1e-30);
     assert!(rel(last(0), -100.0) < 1e-6, "torque {}", last(0));
@@ -173,7 +176,7 @@ fn bad_inputs_are_refused_with_their_values() {
             steps_per_mesh: 0.5,
             ..DynamicsParams::default()
         },
-    )
+    &Control::none(), )
     .unwrap_err();
     assert!(
         e.to_string()
@@ -191,7 +194,7 @@ fn bad_inputs_are_refused_with_their_values() {
             meshes: vec![law],
             ..DynamicsParams::default()
         },
-    )
+    &Control::none(), )
     .unwrap_err();
     assert!(
         e.to_string().contains("mesh `pair`: stiffness -1 N/m"),
@@ -205,7 +208,7 @@ fn bad_inputs_are_refused_with_their_values() {
             probes: p,
             ..DynamicsParams::default()
         },
-    )
+    &Control::none(), )
     .unwrap_err();
     assert!(
         e.to_string()
@@ -220,7 +223,7 @@ fn bad_inputs_are_refused_with_their_values() {
             probes: p,
             ..DynamicsParams::default()
         },
-    )
+    &Control::none(), )
     .unwrap_err();
     assert!(
         e.to_string()
@@ -234,12 +237,12 @@ fn bad_inputs_are_refused_with_their_values() {
             steps_per_mesh: 8.0,
             ..DynamicsParams::default()
         },
-    )
+    &Control::none(), )
     .unwrap();
     assert!(
-        r.warnings.iter().any(|w| w.contains("coarser than 16")),
+        r.run.warnings.iter().any(|w| w.contains("coarser than 16")),
         "{:?}",
-        r.warnings
+        r.run.warnings
     );
     let e = simulate(
         &sys,
@@ -248,7 +251,7 @@ fn bad_inputs_are_refused_with_their_values() {
             reduction: Reduction::Cutoff(-5.0),
             ..DynamicsParams::default()
         },
-    )
+    &Control::none(), )
     .unwrap_err();
     assert!(
         e.to_string()
@@ -298,7 +301,7 @@ fn torque_ramp_scales_the_load_and_reads_the_table_in_torque() {
         speed: 100.0 * RPM,
         duration: 2.0,
     };
-    let r = simulate(&sys, &sweep, &params).unwrap();
+    let r = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
     let cos2 = 1.0 - sys.meshes[0].geometry.normal[2].powi(2);
     let mut worst = 0.0f64;
     for (i, t) in r.time().into_iter().enumerate().filter(|(_, t)| *t > 0.3) {
@@ -333,8 +336,8 @@ fn reduction_by_mode_count_on_a_fine_mesh_matches_the_full_model() {
         to: 6600.0 * RPM,
         duration: 0.02,
     };
-    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full)).unwrap();
-    let red = simulate(&sys, &sweep, &paper_params(Reduction::Modes(22))).unwrap();
+    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full), &Control::none()).unwrap();
+    let red = simulate(&sys, &sweep, &paper_params(Reduction::Modes(22)), &Control::none()).unwrap();
     let fs = full.meshes[0].static_force;
     let err = full.probes[0]
         .values
@@ -374,7 +377,7 @@ fn reduced_model_with_backlash_matches_the_full_model() {
         p.meshes[0].backlash = Some(10e-6);
         p.meshes[0].damping = Some(MeshDamping::Ratio(0.01));
         p.steps_per_mesh = 128.0;
-        simulate(&sys, &sweep, &p).unwrap()
+        simulate(&sys, &sweep, &p, &Control::none()).unwrap()
     };
     let (full, red) = (run(Reduction::Full), run(Reduction::Cutoff(20_000.0)));
     let fs = full.meshes[0].static_force;
@@ -417,8 +420,8 @@ fn free_rolling_train_runs_full_and_reduced() {
         to: 8000.0 * RPM,
         duration: 0.05,
     };
-    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full)).unwrap();
-    let red = simulate(&sys, &sweep, &paper_params(Reduction::Cutoff(20_000.0))).unwrap();
+    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full), &Control::none()).unwrap();
+    let red = simulate(&sys, &sweep, &paper_params(Reduction::Cutoff(20_000.0)), &Control::none()).unwrap();
     let fs = full.meshes[0].static_force;
     let expect = 100.0 / r1 / (1.0 - sys.meshes[0].geometry.normal[2].powi(2)).sqrt();
     assert!((fs - expect).abs() < 1e-6 * expect, "{fs} vs {expect}");
@@ -440,7 +443,7 @@ fn free_rolling_train_runs_full_and_reduced() {
         "free rolling: {}; max |ΔF|/F_static = {err:.3e}, dynamic factor {:.4}",
         red.reduction.description, full.meshes[0].dynamic_factor
     );
-    assert!(full.divergence.is_none() && err < 0.01, "{err}");
+    assert!(full.run.divergence.is_none() && err < 0.01, "{err}");
     assert!(full.meshes[0].dynamic_factor < 2.0);
 }
 
@@ -464,8 +467,8 @@ fn reduced_model_with_coupled_damping_matches_the_full_model() {
         to: 8000.0 * RPM,
         duration: 0.05,
     };
-    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full)).unwrap();
-    let red = simulate(&sys, &sweep, &paper_params(Reduction::Cutoff(20_000.0))).unwrap();
+    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full), &Control::none()).unwrap();
+    let red = simulate(&sys, &sweep, &paper_params(Reduction::Cutoff(20_000.0)), &Control::none()).unwrap();
     let fs = full.meshes[0].static_force;
     let err = full.probes[0]
         .values

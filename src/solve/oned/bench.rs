@@ -7,6 +7,7 @@ use super::prepare::Mesh;
 use super::{
     simulate, Damping, Excitation, MeshStiffness, OnedError, OnedModel, OnedParams, Record,
 };
+use crate::control::Control;
 use crate::sweep::{SpeedClock, SpeedProfile, TorqueProfile};
 use crate::table::PhaseTable;
 use std::f64::consts::PI;
@@ -73,13 +74,13 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                     ..OnedParams::default()
                 };
                 let t0 = std::time::Instant::now();
-                match simulate(&paper_model(), &sweep(), &params) {
+                match simulate(&paper_model(), &sweep(), &params, &Control::none()) {
                     Ok(r) => {
                         let s = t0.elapsed().as_secs_f64();
                         format!(
                             "{} steps, {:.1} M steps/s, {} B/sample, {:.1} MB recorded, max force {:.3} N, dynamic factor {:.4}",
-                            r.steps,
-                            r.steps as f64 / s / 1e6,
+                            r.run.steps,
+                            r.run.steps as f64 / s / 1e6,
                             r.bytes_per_sample(),
                             r.recorded_bytes() as f64 / 1e6,
                             r.max_force,
@@ -100,11 +101,11 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                     ..OnedParams::default()
                 };
                 let t0 = std::time::Instant::now();
-                match simulate(&paper_model(), &sweep(), &params) {
+                match simulate(&paper_model(), &sweep(), &params, &Control::none()) {
                     Ok(r) => format!(
                         "{} steps, {:.1} M steps/s, max force {:.3} N",
-                        r.steps,
-                        r.steps as f64 / t0.elapsed().as_secs_f64() / 1e6,
+                        r.run.steps,
+                        r.run.steps as f64 / t0.elapsed().as_secs_f64() / 1e6,
                         r.max_force
                     ),
                     Err(e) => format!("error: {e}"),

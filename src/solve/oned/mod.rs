@@ -51,7 +51,7 @@ pub mod steady;
 pub use bench::{bench_cases, paper_base_radii, paper_model};
 
 pub use newmark::{simulate, InitialState, OnedParams};
-pub use results::{Divergence, Envelopes, OnedResults, Quantity, Record};
+pub use results::{Divergence, MeshEnvelopes, OnedResults, Quantity, Record, RunRecord};
 pub use steady::{steady, SteadyResults};
 
 use crate::sweep::{SweepError, TorqueProfile};

@@ -31,9 +31,10 @@
 //! constant torque stays exactly at rest; or at a given DTE and velocity.
 
 use super::prepare::Mesh;
-use super::results::{Cycle, Divergence, Envelopes, OnedResults, Rec, Record};
+use super::results::{Divergence, OnedResults, Rec, Record};
 use super::{OnedError, OnedModel};
-use crate::control::{interrupted, Progress};
+use crate::control::Control;
+use crate::solve::run::{poll, EnvelopeRecorder, RunRecord, POLL_MASK};
 use crate::sweep::{SpeedClock, SpeedProfile};
 use std::f64::consts::PI;
 
@@ -78,10 +79,8 @@ impl Default for OnedParams {
 const MAX_SAMPLES: u64 = 1 << 28;
 /// A run stops as diverged once |δ| exceeds this multiple of the reference deflection.
 const DIVERGENCE_FACTOR: f64 = 1e4;
-/// The interrupt flag and the progress bar are polled every 2^12 steps.
-const POLL_MASK: usize = (1 << 12) - 1;
-/// Runs longer than this many steps show a progress bar (when stderr is a terminal).
-const PROGRESS_STEPS: usize = 1 << 22;
+/// What progress reports of a run are labelled.
+const WHAT: &str = "1D run";
 
 /// Newmark coefficients for one step size.
 #[derive(Clone, Copy, Debug)]
@@ -310,125 +309,217 @@ pub(crate) fn step_warnings(mesh: &Mesh, dt: f64, spm: f64, top_speed: f64) -> V
 
 /// Integrate `model` through the speed profile `speed` (see the module documentation).
 ///
-/// An interrupt (Ctrl-C) or a diverging state stops the run with the partial results and
-/// `interrupted` or `divergence` set.
+/// `control`'s stop token is polled and progress ("1D run", steps done of planned) reported
+/// every 4096 steps; a stop request or a diverging state ends the run with the partial
+/// results and `run.interrupted` or `run.divergence` set.
 pub fn simulate(
     model: &OnedModel,
     speed: &SpeedProfile,
     params: &OnedParams,
+    control: &Control,
 ) -> Result<OnedResults, OnedError> {
-    simulate_until(model, speed, params, &mut interrupted)
+    let prep = Prepared::new(model, speed, params)?;
+    let mut rec = Rec::new(
+        &params.record,
+        if prep.any_series { prep.samples } else { 0 },
+    );
+    rec.push(prep.w0, 0.0, &prep.st0, &prep.out0);
+    let mut env = EnvelopeRecorder::new(
+        "",
+        params.record.envelopes,
+        true,
+        prep.total_cycles as usize + 2,
+        [prep.w0, prep.out0.total, prep.out0.delta, prep.st0.x],
+    );
+    control.report(WHAT, 0, prep.run.planned_steps as u64);
+    let tally = step_loop(&prep, &mut rec, &mut env, control);
+    control.finish(WHAT);
+    Ok(prep.results(tally, rec, env))
 }
 
-/// [`simulate`] with the stop request polled from `stop` (every 4096 steps) instead of the
-/// process-wide interrupt flag, so the partial-result path is testable in isolation.
-pub(crate) fn simulate_until(
-    model: &OnedModel,
-    speed: &SpeedProfile,
-    params: &OnedParams,
-    stop: &mut dyn FnMut() -> bool,
-) -> Result<OnedResults, OnedError> {
-    speed.validate()?;
-    check_params(params)?;
-    let mesh = Mesh::new(model)?;
-    let spm = params.steps_per_mesh;
-    let (n_steps, dt) = plan(speed, mesh.teeth, spm);
-    let every = params.record.every;
-    let rec_flags = &params.record;
-    let any_series = rec_flags.speed
-        || rec_flags.phase
-        || rec_flags.dte
-        || rec_flags.dte_velocity
-        || rec_flags.deflection
-        || rec_flags.elastic_force
-        || rec_flags.mesh_force
-        || rec_flags.contact;
-    let samples = (n_steps / every) as u64 + 1;
-    if any_series && samples > MAX_SAMPLES {
-        return Err(OnedError::TooManySamples {
-            what: "samples per series",
-            samples,
-            steps: n_steps as u64,
-            limit: MAX_SAMPLES,
-            hint: "record every n-th step with a larger `every`",
-        });
+/// A validated run ready to step: the plan, the prepared mesh, the initial state and limits.
+struct Prepared<'a> {
+    model: &'a OnedModel,
+    speed: &'a SpeedProfile,
+    mesh: Mesh,
+    coef: Coef,
+    /// The run record so far: step, plan, decimation, warnings on the inputs.
+    run: RunRecord,
+    /// Samples per recorded series.
+    samples: usize,
+    /// True when any series is recorded.
+    any_series: bool,
+    /// Mesh cycles of the whole run.
+    total_cycles: f64,
+    /// Initial speed (rad/s), state and step output.
+    w0: f64,
+    st0: State,
+    out0: Out,
+    /// Divergence limit on |δ| (m).
+    limit: f64,
+}
+
+/// What the step loop tallied over the steps taken.
+struct Tally {
+    taken: usize,
+    fmax: f64,
+    fmin: f64,
+    n_free: usize,
+    n_back: usize,
+    divergence: Option<Divergence>,
+    stopped: bool,
+}
+
+impl<'a> Prepared<'a> {
+    /// Validate the inputs, plan the steps, check the recording size and set the initial state.
+    fn new(
+        model: &'a OnedModel,
+        speed: &'a SpeedProfile,
+        params: &OnedParams,
+    ) -> Result<Self, OnedError> {
+        speed.validate()?;
+        check_params(params)?;
+        let mesh = Mesh::new(model)?;
+        let spm = params.steps_per_mesh;
+        let (n_steps, dt) = plan(speed, mesh.teeth, spm);
+        let every = params.record.every;
+        let r = &params.record;
+        let any_series = r.speed
+            || r.phase
+            || r.dte
+            || r.dte_velocity
+            || r.deflection
+            || r.elastic_force
+            || r.mesh_force
+            || r.contact;
+        let samples = (n_steps / every) as u64 + 1;
+        if any_series && samples > MAX_SAMPLES {
+            return Err(OnedError::TooManySamples {
+                what: "samples per series",
+                samples,
+                steps: n_steps as u64,
+                limit: MAX_SAMPLES,
+                hint: "record every n-th step with a larger `every`",
+            });
+        }
+        let total_cycles = mesh.teeth as f64 / (2.0 * PI) * speed.angle(speed.duration());
+        if r.envelopes && total_cycles > MAX_SAMPLES as f64 {
+            return Err(OnedError::TooManySamples {
+                what: "mesh-cycle envelopes",
+                samples: total_cycles as u64,
+                steps: n_steps as u64,
+                limit: MAX_SAMPLES,
+                hint: "switch the envelopes off",
+            });
+        }
+        let mut run = RunRecord::new(dt, n_steps, spm, every);
+        run.warnings = step_warnings(&mesh, dt, spm, speed.max_speed());
+        run.warnings.extend(input_warnings(model));
+
+        // Initial state at t = 0 (θ1 = 0, φ = 0).
+        let zf = mesh.teeth as f64 / (2.0 * PI);
+        let (_, w0, _) = SpeedClock::new(speed).at(0.0);
+        let tq0 = mesh
+            .const_torque
+            .unwrap_or_else(|| model.torque.torque(0.0));
+        let f0 = tq0 * (1.0 / mesh.r_b1);
+        let (e0, de0) = mesh.exc.eval(0.0, tq0);
+        let edot0 = de0 * zf * w0;
+        let (x0, v0) = match params.initial {
+            InitialState::Static => (e0 + static_deflection(&mesh, 0.0, tq0, f0), edot0),
+            InitialState::Given { dte, velocity } => (dte, velocity),
+        };
+        let (el0, c0) = mesh_law(&mesh, x0 - e0, 0.0, tq0);
+        let st0 = State {
+            x: x0,
+            v: v0,
+            a: (f0 - el0 - mesh.c * (v0 - edot0)) / mesh.m,
+        };
+        let out0 = Out {
+            delta: x0 - e0,
+            elastic: el0,
+            total: el0 + mesh.c * (v0 - edot0),
+            contact: c0,
+        };
+        let limit = {
+            let (lo, hi) = model.torque.range();
+            divergence_limit(&mesh, lo.abs().max(hi.abs()) / mesh.r_b1, x0)
+        };
+        let coef = Coef::new(&mesh, dt);
+        Ok(Prepared {
+            model,
+            speed,
+            mesh,
+            coef,
+            run,
+            samples: samples as usize,
+            any_series,
+            total_cycles,
+            w0,
+            st0,
+            out0,
+            limit,
+        })
     }
-    let total_cycles = mesh.teeth as f64 / (2.0 * PI) * speed.angle(speed.duration());
-    if params.record.envelopes && total_cycles > MAX_SAMPLES as f64 {
-        return Err(OnedError::TooManySamples {
-            what: "mesh-cycle envelopes",
-            samples: total_cycles as u64,
-            steps: n_steps as u64,
-            limit: MAX_SAMPLES,
-            hint: "switch the envelopes off",
-        });
-    }
-    let mut warnings = step_warnings(&mesh, dt, spm, speed.max_speed());
-    warnings.extend(input_warnings(model));
 
-    let zf = mesh.teeth as f64 / (2.0 * PI);
-    let inv_rb1 = 1.0 / mesh.r_b1;
-    let mut clock = SpeedClock::new(speed);
-    let torque_at = |t: f64| mesh.const_torque.unwrap_or_else(|| model.torque.torque(t));
-
-    // Initial state at t = 0 (θ1 = 0, φ = 0).
-    let (_, w0, _) = clock.at(0.0);
-    let tq0 = torque_at(0.0);
-    let f0 = tq0 * inv_rb1;
-    let (e0, de0) = mesh.exc.eval(0.0, tq0);
-    let edot0 = de0 * zf * w0;
-    let (x0, v0) = match params.initial {
-        InitialState::Static => (e0 + static_deflection(&mesh, 0.0, tq0, f0), edot0),
-        InitialState::Given { dte, velocity } => (dte, velocity),
-    };
-    let (el0, c0) = mesh_law(&mesh, x0 - e0, 0.0, tq0);
-    let mut st = State {
-        x: x0,
-        v: v0,
-        a: (f0 - el0 - mesh.c * (v0 - edot0)) / mesh.m,
-    };
-    let out0 = Out {
-        delta: x0 - e0,
-        elastic: el0,
-        total: el0 + mesh.c * (v0 - edot0),
-        contact: c0,
-    };
-    let limit = {
-        let (lo, hi) = model.torque.range();
-        divergence_limit(&mesh, lo.abs().max(hi.abs()) / mesh.r_b1, x0)
-    };
-    let coef = Coef::new(&mesh, dt);
-
-    let mut rec = Rec::new(rec_flags, if any_series { samples as usize } else { 0 });
-    rec.push(w0, 0.0, &st, &out0);
-    let mut env = Envelopes::default();
-    if rec_flags.envelopes {
-        let cap = total_cycles as usize + 2;
-        for v in [
-            &mut env.time,
-            &mut env.speed,
-            &mut env.force_max,
-            &mut env.force_min,
-            &mut env.force_rms,
-            &mut env.dte_max,
-            &mut env.dte_min,
-            &mut env.dte_rms,
-        ] {
-            v.reserve_exact(cap);
+    /// The results from the tallies and the recordings.
+    fn results(self, t: Tally, rec: Rec, env: EnvelopeRecorder) -> OnedResults {
+        let mut run = self.run;
+        let inv_rb1 = 1.0 / self.mesh.r_b1;
+        run.steps = t.taken;
+        run.interrupted = t.stopped;
+        if let Some(d) = t.divergence {
+            run.diverged(d);
+        }
+        let static_force = {
+            let (lo, hi) = self.model.torque.range();
+            if hi.abs() >= lo.abs() {
+                hi * inv_rb1
+            } else {
+                lo * inv_rb1
+            }
+        };
+        let steps_done = t.taken.max(1) as f64;
+        run.warnings
+            .extend(impact_warning(t.n_free + t.n_back, run.steps_per_mesh));
+        OnedResults {
+            run,
+            speed: rec.speed,
+            phase: rec.phase,
+            dte: rec.dte,
+            dte_velocity: rec.dte_velocity,
+            deflection: rec.deflection,
+            elastic_force: rec.elastic,
+            mesh_force: rec.total,
+            contact: rec.contact,
+            envelopes: env.finish(),
+            static_force,
+            max_force: t.fmax,
+            min_force: t.fmin,
+            dynamic_factor: dynamic_factor(t.fmax, t.fmin, static_force),
+            contact_loss_share: t.n_free as f64 / steps_done,
+            back_contact_share: t.n_back as f64 / steps_done,
+            natural_frequency: self.model.natural_frequency(),
         }
     }
-    let mut cycle = Cycle::EMPTY;
-    cycle.add(0.0, w0, out0.total, x0);
-    let mut cycle_index = 0u64;
+}
 
-    let (mut fmax, mut fmin) = (out0.total, out0.total);
+/// Step from the initial state to the end of the run, a stop request or a divergence,
+/// recording into `rec` and `env` (no allocation: their buffers are preallocated).
+fn step_loop(p: &Prepared, rec: &mut Rec, env: &mut EnvelopeRecorder, control: &Control) -> Tally {
+    let (mesh, coef, model, limit) = (&p.mesh, &p.coef, p.model, p.limit);
+    let (n_steps, dt, every) = (p.run.planned_steps, p.run.step, p.run.every);
+    let zf = mesh.teeth as f64 / (2.0 * PI);
+    let inv_rb1 = 1.0 / mesh.r_b1;
+    let mut clock = SpeedClock::new(p.speed);
+    let torque_at = |t: f64| mesh.const_torque.unwrap_or_else(|| model.torque.torque(t));
+    let mut st = p.st0;
+    let (mut fmax, mut fmin) = (p.out0.total, p.out0.total);
     let (mut n_free, mut n_back) = (0usize, 0usize);
     let mut countdown = every;
     let mut taken = 0usize;
     let mut divergence = None;
     let mut stopped = false;
-    let progress = (n_steps > PROGRESS_STEPS).then(|| Progress::new(n_steps as u64, "1D run"));
-
     for n in 1..=n_steps {
         let t = n as f64 * dt;
         let (theta, w, _) = clock.at(t);
@@ -436,7 +527,7 @@ pub(crate) fn simulate_until(
         let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
         let phase = cycles - whole as f64;
         let tq = torque_at(t);
-        let o = coef.step(&mesh, &mut st, phase, zf * w, tq, tq * inv_rb1);
+        let o = coef.step(mesh, &mut st, phase, zf * w, tq, tq * inv_rb1);
         if o.delta.is_nan() || o.delta.abs() > limit {
             divergence = Some(Divergence {
                 time: t,
@@ -452,75 +543,27 @@ pub(crate) fn simulate_until(
         fmin = fmin.min(o.total);
         n_free += usize::from(o.contact == 0);
         n_back += usize::from(o.contact == -1);
-        if rec_flags.envelopes {
-            if whole != cycle_index {
-                cycle.close(&mut env);
-                cycle = Cycle::EMPTY;
-                cycle_index = whole;
-            }
-            cycle.add(t, w, o.total, st.x);
-        }
+        env.add(whole as f64, t, w, o.total, o.delta, st.x);
         countdown -= 1;
         if countdown == 0 {
             countdown = every;
             rec.push(w, phase, &st, &o);
         }
-        if n & POLL_MASK == 0 {
-            if stop() {
-                stopped = true;
-                break;
-            }
-            if let Some(p) = &progress {
-                p.set(n as u64);
-            }
+        if n & POLL_MASK == 0 && poll(control, WHAT, n, n_steps) {
+            stopped = true;
+            break;
         }
     }
-    if let Some(p) = &progress {
-        p.finish();
+    if taken == n_steps && n_steps & POLL_MASK != 0 {
+        control.report(WHAT, n_steps as u64, n_steps as u64);
     }
-    if let Some(d) = &divergence {
-        warnings.push(format!(
-            "the run diverged at t = {:.6} s ({:.1} rpm): the mesh deflection reached {:e} m (limit {:e} m); results stop there",
-            d.time,
-            d.speed / crate::units::RPM,
-            d.value,
-            d.limit
-        ));
-    }
-    let static_force = {
-        let (lo, hi) = model.torque.range();
-        if hi.abs() >= lo.abs() {
-            hi * inv_rb1
-        } else {
-            lo * inv_rb1
-        }
-    };
-    let steps_done = taken.max(1) as f64;
-    warnings.extend(impact_warning(n_free + n_back, spm));
-    Ok(OnedResults {
-        step: dt,
-        steps: taken,
-        planned_steps: n_steps,
-        steps_per_mesh: spm,
-        every,
-        speed: rec.speed,
-        phase: rec.phase,
-        dte: rec.dte,
-        dte_velocity: rec.dte_velocity,
-        deflection: rec.deflection,
-        elastic_force: rec.elastic,
-        mesh_force: rec.total,
-        contact: rec.contact,
-        envelopes: env,
-        static_force,
-        max_force: fmax,
-        min_force: fmin,
-        dynamic_factor: dynamic_factor(fmax, fmin, static_force),
-        contact_loss_share: n_free as f64 / steps_done,
-        back_contact_share: n_back as f64 / steps_done,
-        natural_frequency: model.natural_frequency(),
-        warnings,
-        interrupted: stopped,
+    Tally {
+        taken,
+        fmax,
+        fmin,
+        n_free,
+        n_back,
         divergence,
-    })
+        stopped,
+    }
 }

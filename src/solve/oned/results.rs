@@ -160,74 +160,15 @@ impl Quantity {
     }
 }
 
-/// Per-mesh-cycle envelopes (one entry per completed mesh cycle).
-#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Envelopes {
-    /// Mean time of the cycle's steps (s).
-    pub time: Vec<f64>,
-    /// Mean pinion speed over the cycle (rad/s).
-    pub speed: Vec<f64>,
-    /// Largest total mesh force in the cycle (N).
-    pub force_max: Vec<f64>,
-    /// Smallest total mesh force in the cycle (N).
-    pub force_min: Vec<f64>,
-    /// RMS of the total mesh force over the cycle's steps, mean included (N).
-    pub force_rms: Vec<f64>,
-    /// Largest DTE in the cycle (m).
-    pub dte_max: Vec<f64>,
-    /// Smallest DTE in the cycle (m).
-    pub dte_min: Vec<f64>,
-    /// RMS of the DTE over the cycle's steps, mean included (m).
-    pub dte_rms: Vec<f64>,
-}
-
-impl Envelopes {
-    /// Number of completed mesh cycles.
-    pub fn len(&self) -> usize {
-        self.speed.len()
-    }
-
-    /// True when no mesh cycle was completed (or envelopes were not recorded).
-    pub fn is_empty(&self) -> bool {
-        self.speed.is_empty()
-    }
-
-    /// The six envelopes as series over speed (rad/s).
-    pub fn series(&self) -> Vec<Series> {
-        let mk = |name: &str, unit: &str, y: &Vec<f64>| Series {
-            name: name.to_string(),
-            unit: unit.to_string(),
-            x_name: "speed".to_string(),
-            x_unit: "rad/s".to_string(),
-            x: std::sync::Arc::new(self.speed.clone()),
-            y: std::sync::Arc::new(y.clone()),
-        };
-        vec![
-            mk("mesh force max", "N", &self.force_max),
-            mk("mesh force min", "N", &self.force_min),
-            mk("mesh force rms", "N", &self.force_rms),
-            mk("dte max", "m", &self.dte_max),
-            mk("dte min", "m", &self.dte_min),
-            mk("dte rms", "m", &self.dte_rms),
-        ]
-    }
-}
-
-pub use crate::solve::Divergence;
+pub use crate::solve::run::MeshEnvelopes;
+pub use crate::solve::{Divergence, RunRecord};
 
 /// Results of a 1D run ([`super::simulate`]).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OnedResults {
-    /// Time step (s).
-    pub step: f64,
-    /// Steps taken (fewer than planned when interrupted or diverged).
-    pub steps: usize,
-    /// Steps planned for the whole run.
-    pub planned_steps: usize,
-    /// Steps per mesh period at the top speed.
-    pub steps_per_mesh: f64,
-    /// A sample is recorded every `every` steps.
-    pub every: usize,
+    /// Step, step counts, decimation, warnings and how the run stopped.
+    #[serde(flatten)]
+    pub run: RunRecord,
     /// Pinion speed (rad/s), if recorded.
     pub speed: Vec<f64>,
     /// Mesh phase (fraction of a mesh period), if recorded.
@@ -244,8 +185,8 @@ pub struct OnedResults {
     pub mesh_force: Vec<f64>,
     /// Contact state (1 drive, 0 none, −1 back), if recorded.
     pub contact: Vec<i8>,
-    /// Per-mesh-cycle envelopes, if recorded.
-    pub envelopes: Envelopes,
+    /// Per-mesh-cycle envelopes of force, deflection and DTE, if recorded.
+    pub envelopes: MeshEnvelopes,
     /// Static mesh force T/r_b1 at the largest |torque| of the run (N).
     pub static_force: f64,
     /// Largest total mesh force over every step (N).
@@ -260,24 +201,17 @@ pub struct OnedResults {
     pub back_contact_share: f64,
     /// Mesh natural frequency √(k̄/m_eq)/(2π) at the initial torque (Hz).
     pub natural_frequency: f64,
-    /// Warnings about the run (coarse step, ignored inputs, divergence).
-    pub warnings: Vec<String>,
-    /// True when the run was stopped by the interrupt flag (the results are partial).
-    pub interrupted: bool,
-    /// Set when the run stopped because the state diverged (the results are partial).
-    pub divergence: Option<Divergence>,
 }
 
 impl OnedResults {
     /// Number of recorded samples per series.
     pub fn samples(&self) -> usize {
-        self.steps / self.every + 1
+        self.run.samples()
     }
 
     /// Times of the recorded samples (s).
     pub fn time(&self) -> Vec<f64> {
-        let h = self.step * self.every as f64;
-        (0..self.samples()).map(|i| i as f64 * h).collect()
+        self.run.time()
     }
 
     /// Bytes of recorded data per sample (8 per `f64` series, 1 for the contact state).
@@ -299,7 +233,7 @@ impl OnedResults {
 
     /// Bytes held by the recorded series and envelopes.
     pub fn recorded_bytes(&self) -> usize {
-        self.bytes_per_sample() * self.samples() + 8 * 8 * self.envelopes.len()
+        self.bytes_per_sample() * self.samples() + self.envelopes.bytes()
     }
 
     /// Samples of `q` as `f64` (empty when not recorded).
@@ -364,7 +298,7 @@ impl OnedResults {
             }
         }
         out.push('\n');
-        let h = self.step * self.every as f64;
+        let h = self.run.step * self.run.every as f64;
         for i in 0..self.samples() {
             let _ = write!(out, "{:e}", i as f64 * h);
             for (_, v) in &cols {
@@ -440,63 +374,12 @@ impl Rec {
     }
 }
 
-/// Running max/min/sum of squares over one mesh cycle.
-#[derive(Clone, Copy)]
-pub(crate) struct Cycle {
-    n: f64,
-    t: f64,
-    w: f64,
-    fmax: f64,
-    fmin: f64,
-    fsq: f64,
-    xmax: f64,
-    xmin: f64,
-    xsq: f64,
-}
-
-impl Cycle {
-    pub(crate) const EMPTY: Cycle = Cycle {
-        n: 0.0,
-        t: 0.0,
-        w: 0.0,
-        fmax: f64::NEG_INFINITY,
-        fmin: f64::INFINITY,
-        fsq: 0.0,
-        xmax: f64::NEG_INFINITY,
-        xmin: f64::INFINITY,
-        xsq: 0.0,
-    };
-
-    #[inline(always)]
-    pub(crate) fn add(&mut self, t: f64, w: f64, f: f64, x: f64) {
-        self.n += 1.0;
-        self.t += t;
-        self.w += w;
-        self.fmax = self.fmax.max(f);
-        self.fmin = self.fmin.min(f);
-        self.fsq += f * f;
-        self.xmax = self.xmax.max(x);
-        self.xmin = self.xmin.min(x);
-        self.xsq += x * x;
-    }
-
-    pub(crate) fn close(&self, env: &mut Envelopes) {
-        env.time.push(self.t / self.n);
-        env.speed.push(self.w / self.n);
-        env.force_max.push(self.fmax);
-        env.force_min.push(self.fmin);
-        env.force_rms.push((self.fsq / self.n).sqrt());
-        env.dte_max.push(self.xmax);
-        env.dte_min.push(self.xmin);
-        env.dte_rms.push((self.xsq / self.n).sqrt());
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::super::tests::{linear_model, params, run_for};
     use super::super::{simulate, OnedParams};
     use super::*;
+    use crate::control::Control;
 
     #[test]
     fn csv_and_series_hold_every_recorded_sample() {
@@ -513,9 +396,9 @@ mod tests {
                 },
                 ..OnedParams::default()
             },
-        )
+        &Control::none(), )
         .unwrap();
-        assert_eq!(r.steps, 640);
+        assert_eq!(r.run.steps, 640);
         assert_eq!(r.samples(), 65);
         assert_eq!(r.bytes_per_sample(), 57);
         // The buffers were sized once before the loop and never grew (a regrowth would at least
@@ -531,13 +414,13 @@ mod tests {
         );
         assert_eq!(lines.len(), 66);
         let t1: f64 = lines[2].split(',').next().unwrap().parse().unwrap();
-        assert!((t1 - 10.0 * r.step).abs() < 1e-15);
+        assert!((t1 - 10.0 * r.run.step).abs() < 1e-15);
         let f = r.series(Quantity::MeshForce).unwrap();
         assert_eq!(
             (f.len(), f.unit.as_str(), f.name.as_str()),
             (65, "N", "mesh force")
         );
-        assert!((f.x[64] - 640.0 * r.step).abs() < 1e-12);
+        assert!((f.x[64] - 640.0 * r.run.step).abs() < 1e-12);
         assert_eq!(
             Quantity::from_name("dte_velocity"),
             Some(Quantity::DteVelocity)
@@ -548,7 +431,7 @@ mod tests {
             &m,
             &run_for(&m, 3000.0, 20.0),
             &params(32.0, Record::none()),
-        )
+        &Control::none(), )
         .unwrap();
         assert!(r.series(Quantity::Dte).is_none());
         assert_eq!(r.bytes_per_sample(), 0);

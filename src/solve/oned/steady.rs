@@ -15,8 +15,9 @@ use super::newmark::{
 use super::prepare::Mesh;
 use super::results::Divergence;
 use super::{OnedError, OnedModel};
-use crate::control::interrupted;
+use crate::control::Control;
 use crate::series::Series;
+use crate::solve::run::{Stats, POLL_MASK};
 use std::f64::consts::PI;
 
 /// Steady-state response per speed (one entry per speed computed, in the order given).
@@ -48,7 +49,7 @@ pub struct SteadyResults {
     pub steps_per_mesh: usize,
     /// Warnings about the run.
     pub warnings: Vec<String>,
-    /// True when stopped by the interrupt flag (fewer speeds than asked).
+    /// True when stopped by the stop token (fewer speeds than asked).
     pub interrupted: bool,
     /// Set when the state diverged (fewer speeds than asked).
     pub divergence: Option<Divergence>,
@@ -92,12 +93,16 @@ impl SteadyResults {
 
 /// Steady-state response of `model` at each speed of `speeds` (rad/s), in order, continuing
 /// from the previous speed's state (see the module documentation). The torque must be constant.
+///
+/// `control`'s stop token is polled before each speed and every 4096 steps; progress
+/// ("steady", speeds done of the speeds asked) is reported after each speed.
 pub fn steady(
     model: &OnedModel,
     speeds: &[f64],
     settle_cycles: usize,
     measure_cycles: usize,
     steps_per_mesh: usize,
+    control: &Control,
 ) -> Result<SteadyResults, OnedError> {
     let mesh = Mesh::new(model)?;
     let Some(tq) = mesh.const_torque else {
@@ -149,8 +154,9 @@ pub fn steady(
     let mut open_steps = 0usize;
     let (settle, total) = (settle_cycles * spm, (settle_cycles + measure_cycles) * spm);
 
-    'speeds: for &w in speeds {
-        if interrupted() {
+    control.report("steady", 0, speeds.len() as u64);
+    'speeds: for (done, &w) in speeds.iter().enumerate() {
+        if control.is_stopped() {
             out.interrupted = true;
             break;
         }
@@ -165,8 +171,7 @@ pub fn steady(
         let (el, _) = mesh_law(&mesh, st.x - e, 0.0, tq);
         st.a = (force - el - mesh.c * (st.v - de * rate)) / mesh.m;
 
-        let (mut fmax, mut fmin, mut fsq) = (f64::NEG_INFINITY, f64::INFINITY, 0.0);
-        let (mut xmax, mut xmin, mut xsq) = (f64::NEG_INFINITY, f64::INFINITY, 0.0);
+        let (mut f_stats, mut x_stats) = (Stats::EMPTY, Stats::EMPTY);
         let (mut n_free, mut n_back) = (0usize, 0usize);
         let mut k = 0usize; // step within the mesh period
         for j in 1..=total {
@@ -177,49 +182,46 @@ pub fn steady(
             let phase = k as f64 / spm as f64;
             let o = coef.step(&mesh, &mut st, phase, rate, tq, force);
             if o.delta.is_nan() || o.delta.abs() > limit {
-                out.divergence = Some(Divergence {
+                let d = Divergence {
                     time: j as f64 * dt,
                     speed: w,
                     quantity: "mesh deflection".to_string(),
                     value: o.delta,
                     limit,
-                });
+                };
                 out.warnings.push(format!(
-                    "steady: the state diverged at {:.1} rpm (mesh deflection {:e} m, limit {:e} m); later speeds are not computed",
-                    w / crate::units::RPM,
-                    o.delta,
-                    limit
+                    "steady: the state diverged: {d}; later speeds are not computed"
                 ));
+                out.divergence = Some(d);
                 break 'speeds;
             }
             if j > settle {
-                fmax = fmax.max(o.total);
-                fmin = fmin.min(o.total);
-                fsq += o.total * o.total;
-                xmax = xmax.max(st.x);
-                xmin = xmin.min(st.x);
-                xsq += st.x * st.x;
+                f_stats.add(o.total);
+                x_stats.add(st.x);
                 n_free += usize::from(o.contact == 0);
                 n_back += usize::from(o.contact == -1);
             }
-            if j & 0xfff == 0 && interrupted() {
+            if j & POLL_MASK == 0 && control.is_stopped() {
                 out.interrupted = true;
                 break 'speeds;
             }
         }
         let n = (total - settle) as f64;
         out.speed.push(w);
-        out.force_max.push(fmax);
-        out.force_min.push(fmin);
-        out.force_rms.push((fsq / n).sqrt());
-        out.dte_max.push(xmax);
-        out.dte_min.push(xmin);
-        out.dte_rms.push((xsq / n).sqrt());
-        out.dynamic_factor.push(dynamic_factor(fmax, fmin, force));
+        out.force_max.push(f_stats.max);
+        out.force_min.push(f_stats.min);
+        out.force_rms.push(f_stats.rms(n));
+        out.dte_max.push(x_stats.max);
+        out.dte_min.push(x_stats.min);
+        out.dte_rms.push(x_stats.rms(n));
+        out.dynamic_factor
+            .push(dynamic_factor(f_stats.max, f_stats.min, force));
         out.contact_loss_share.push(n_free as f64 / n);
         out.back_contact_share.push(n_back as f64 / n);
         open_steps += n_free + n_back;
+        control.report("steady", done as u64 + 1, speeds.len() as u64);
     }
+    control.finish("steady");
     out.warnings.extend(impact_warning(open_steps, spm as f64));
     Ok(out)
 }
@@ -251,7 +253,7 @@ mod tests {
         let omegas = [0.5, 0.8, 1.0, 1.2, 1.5];
         let wn = 2.0 * PI * m.natural_frequency();
         let speeds: Vec<f64> = omegas.iter().map(|o| o * wn / 16.0).collect();
-        let r = steady(&m, &speeds, 150, 20, 256).unwrap();
+        let r = steady(&m, &speeds, 150, 20, 256, &Control::none()).unwrap();
         let h = PI / 256.0;
         for (i, o) in omegas.iter().enumerate() {
             let amp = 0.5 * (r.force_max[i] - r.force_min[i]);
@@ -279,16 +281,16 @@ mod tests {
     fn steady_refuses_varying_torque_and_bad_speeds() {
         let mut m = linear_model(3.8e8, 0.05, 3800.0, 16);
         assert!(matches!(
-            steady(&m, &[100.0, -1.0], 10, 10, 32),
+            steady(&m, &[100.0, -1.0], 10, 10, 32, &Control::none()),
             Err(OnedError::SteadySpeed { index: 1, .. })
         ));
-        assert!(steady(&m, &[100.0], 10, 0, 32).is_err());
+        assert!(steady(&m, &[100.0], 10, 0, 32, &Control::none()).is_err());
         m.torque = TorqueProfile::Ramp {
             from: 0.0,
             to: 10.0,
             duration: 1.0,
         };
-        let e = steady(&m, &[100.0], 10, 10, 32).unwrap_err();
+        let e = steady(&m, &[100.0], 10, 10, 32, &Control::none()).unwrap_err();
         assert!(e.to_string().contains("varies from 0 N·m to 10 N·m"), "{e}");
     }
 }

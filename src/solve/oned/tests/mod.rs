@@ -3,6 +3,7 @@
 mod nonlinear;
 mod runs;
 
+use crate::control::Control;
 use super::*;
 use crate::sweep::SpeedProfile;
 
@@ -123,7 +124,7 @@ fn static_equilibrium_with_constant_stiffness_stays_at_rest() {
     // T/r_b1 up to roundoff (1e-12 relative allows ~1e4 ulp of the K̂x cancellation).
     let mut m = linear_model(3.8e8, 0.05, 3800.0, 20);
     m.backlash = 40e-6;
-    let r = simulate(&m, &run_for(&m, 100.0, 200.0), &params(32.0, Record::all())).unwrap();
+    let r = simulate(&m, &run_for(&m, 100.0, 200.0), &params(32.0, Record::all()), &Control::none()).unwrap();
     let f = m.static_force(190.0);
     assert_eq!(r.static_force, f);
     let worst = r
@@ -142,11 +143,11 @@ fn static_equilibrium_with_constant_stiffness_stays_at_rest() {
     assert!((r.dynamic_factor - 1.0).abs() < 1e-12);
     // 100 rad/s with 20 teeth is 318 Hz mesh, 32 steps per mesh: 1.6 steps per period of the
     // 6469 Hz natural frequency, which must be reported.
-    assert_eq!(r.warnings.len(), 1, "{:?}", r.warnings);
+    assert_eq!(r.run.warnings.len(), 1, "{:?}", r.run.warnings);
     assert!(
-        r.warnings[0].contains("natural frequency 6469.2 Hz"),
+        r.run.warnings[0].contains("natural frequency 6469.2 Hz"),
         "{:?}",
-        r.warnings
+        r.run.warnings
     );
 }
 
@@ -160,7 +161,7 @@ fn slow_runs_follow_the_quasi_static_solution() {
     let ea = 1e-6;
     m.excitation = Excitation::Ste;
     m.ste = Some(PhaseTable::single(row(256, |p| 7e-6 + ea * p.cos())).unwrap());
-    let r = simulate(&m, &run_for(&m, w, 5.0), &params(64.0, Record::all())).unwrap();
+    let r = simulate(&m, &run_for(&m, w, 5.0), &params(64.0, Record::all()), &Control::none()).unwrap();
     let worst = r
         .dte
         .iter()
@@ -181,7 +182,7 @@ fn slow_runs_follow_the_quasi_static_solution() {
         }))
         .unwrap(),
     );
-    let r = simulate(&p, &run_for(&p, w, 5.0), &params(64.0, Record::all())).unwrap();
+    let r = simulate(&p, &run_for(&p, w, 5.0), &params(64.0, Record::all()), &Control::none()).unwrap();
     let worst = r
         .elastic_force
         .iter()
@@ -230,10 +231,10 @@ fn free_vibration_period_has_the_newmark_elongation() {
             },
             ..params(spm, Record::forces_and_dte())
         };
-        let r = simulate(&m, &sp, &p).unwrap();
-        let h = omega * r.step / 2.0;
+        let r = simulate(&m, &sp, &p, &Control::none()).unwrap();
+        let h = omega * r.run.step / 2.0;
         let expected = 2.0 * PI / omega * h / h.atan();
-        let measured = mean_period(&r.dte, xs, r.step);
+        let measured = mean_period(&r.dte, xs, r.run.step);
         let rel = (measured / expected - 1.0).abs();
         println!(
             "ωΔt = {wdt}: elongation {:.6} % (THEORY {:.4} %), measured vs formula {rel:.2e}",
@@ -271,15 +272,15 @@ fn energy_is_conserved_without_damping() {
         },
         ..params(16.0, Record::all())
     };
-    let r = simulate(&m, &sp, &p).unwrap();
-    assert!(r.steps >= 100_000);
+    let r = simulate(&m, &sp, &p, &Control::none()).unwrap();
+    assert!(r.run.steps >= 100_000);
     let energy =
         |i: usize| 0.5 * meq * r.dte_velocity[i].powi(2) + 0.5 * k * (r.dte[i] - xs).powi(2);
     let e0 = energy(0);
     let drift = (0..r.dte.len())
         .map(|i| (energy(i) / e0 - 1.0).abs())
         .fold(0.0, f64::max);
-    println!("energy drift over {} steps: {drift:.2e}", r.steps);
+    println!("energy drift over {} steps: {drift:.2e}", r.run.steps);
     assert!(drift < 5e-12, "relative energy drift {drift:e}");
 }
 
@@ -309,8 +310,8 @@ fn damped_mathieu_threshold_is_four_zeta_at_omega_two() {
             },
             ..params(64.0, Record::forces_and_dte())
         };
-        let r = simulate(&m, &run_for(&m, w, 200.0), &p).unwrap();
-        assert!(r.divergence.is_none());
+        let r = simulate(&m, &run_for(&m, w, 200.0), &p, &Control::none()).unwrap();
+        assert!(r.run.divergence.is_none());
         let n = r.dte.len();
         let first = amplitude(&r.dte, 0.0, 0, 20 * 64);
         let last = amplitude(&r.dte, 0.0, n - 20 * 64, n);
@@ -371,7 +372,7 @@ fn peak_force_converges_at_second_order() {
         .iter()
         .map(|&spm| {
             refined_peak(
-                &simulate(&m, &sp, &params(spm, Record::forces_and_dte()))
+                &simulate(&m, &sp, &params(spm, Record::forces_and_dte()), &Control::none())
                     .unwrap()
                     .mesh_force,
             )

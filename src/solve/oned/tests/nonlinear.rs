@@ -1,6 +1,7 @@
 //! The nonlinear (backlash) model: contact-loss threshold, THEORY.md's KS1991 figure and an
 //! RK4 reference, hysteresis of steady sweeps, and the exact branch solve.
 
+use crate::control::Control;
 use super::{ks_model, linear_model, max_of, min_of, params, row, run_for, speed_at};
 use crate::solve::oned::*;
 use crate::table::PhaseTable;
@@ -24,7 +25,7 @@ fn contact_loss_starts_once_the_amplitude_exceeds_the_static_deflection() {
             &m,
             &run_for(&m, speed_at(&m, 1.0), 150.0),
             &params(64.0, Record::all()),
-        )
+        &Control::none(), )
         .unwrap();
         let n = r.deflection.len();
         let tail = &r.deflection[n - 10 * 64..];
@@ -62,7 +63,7 @@ fn backlash_response_matches_theory_and_an_rk4_reference() {
     let m = ks_model(1024);
     let w = speed_at(&m, 1.0);
     let sp = run_for(&m, w, 300.0);
-    let r = simulate(&m, &sp, &params(256.0, Record::all())).unwrap();
+    let r = simulate(&m, &sp, &params(256.0, Record::all()), &Control::none()).unwrap();
     let n = r.deflection.len();
     let tail = &r.deflection[n - 50 * 256..];
     let ptp = (max_of(tail) - min_of(tail)) / 1e-4;
@@ -95,8 +96,8 @@ fn steady_up_and_down_sweeps_differ_inside_the_hysteresis_band() {
     let omegas: Vec<f64> = (0..21).map(|i| 0.6 + 0.04 * i as f64).collect();
     let up_speeds: Vec<f64> = omegas.iter().map(|&o| speed_at(&m, o)).collect();
     let down_speeds: Vec<f64> = up_speeds.iter().rev().copied().collect();
-    let up = steady(&m, &up_speeds, 200, 50, 64).unwrap();
-    let mut down = steady(&m, &down_speeds, 200, 50, 64).unwrap();
+    let up = steady(&m, &up_speeds, 200, 50, 64, &Control::none()).unwrap();
+    let mut down = steady(&m, &down_speeds, 200, 50, 64, &Control::none()).unwrap();
     let mut d = down.dte_ptp();
     d.reverse();
     down.contact_loss_share.reverse();

@@ -1,5 +1,6 @@
 //! Behaviour of a run: divergence, back flank, torque tables, envelopes, input errors.
 
+use crate::control::{Control, StopToken};
 use super::{linear_model, params, row, run_for, speed_at};
 use crate::solve::oned::newmark::*;
 use crate::solve::oned::*;
@@ -23,16 +24,16 @@ fn a_diverging_run_stops_with_time_speed_and_quantity() {
         },
         ..params(64.0, Record::all())
     };
-    let r = simulate(&m, &sp, &p).unwrap();
-    let d = r.divergence.as_ref().expect("the run must diverge");
+    let r = simulate(&m, &sp, &p, &Control::none()).unwrap();
+    let d = r.run.divergence.as_ref().expect("the run must diverge");
     assert!(d.value.abs() > d.limit && (d.limit - 1e-2).abs() < 1e-12);
     assert!(d.time > 0.0 && d.time < sp.duration() / 2.0, "{d:?}");
     assert!((d.speed - speed_at(&m, 2.0)).abs() < 1e-9);
-    assert!(r.steps < r.planned_steps);
+    assert!(r.run.steps < r.run.planned_steps);
     assert_eq!(r.dte.len(), r.samples());
     assert!(r.dte.iter().all(|x| x.abs() <= d.limit));
-    assert!(r.warnings.iter().any(|w| w.contains("diverged")));
-    assert!(!r.interrupted);
+    assert!(r.run.warnings.iter().any(|w| w.contains("diverged")));
+    assert!(!r.run.interrupted);
 }
 
 #[test]
@@ -41,7 +42,7 @@ fn negative_torque_rests_on_the_back_flank_with_its_own_stiffness() {
     let mut m = linear_model(3.8e8, 0.05, -3800.0, 16);
     m.back_stiffness = Some(MeshStiffness::Constant(2e8));
     m.backlash = 30e-6;
-    let r = simulate(&m, &run_for(&m, 500.0, 50.0), &params(512.0, Record::all())).unwrap();
+    let r = simulate(&m, &run_for(&m, 500.0, 50.0), &params(512.0, Record::all()), &Control::none()).unwrap();
     let f = -3800.0;
     for (i, d) in r.deflection.iter().enumerate() {
         assert!((d - (-15e-6 + f / 2e8)).abs() < 1e-12 * 35e-6, "{d}");
@@ -71,7 +72,7 @@ fn torque_ramps_interpolate_the_stiffness_table_in_torque() {
         speed: 1000.0 * RPM,
         duration: 0.1,
     };
-    let r = simulate(&m, &sp, &params(64.0, Record::all())).unwrap();
+    let r = simulate(&m, &sp, &params(64.0, Record::all()), &Control::none()).unwrap();
     let t = r.time();
     let n = t.len();
     for (i, &ti) in t.iter().enumerate().skip(n / 4) {
@@ -97,7 +98,7 @@ fn envelopes_cover_every_completed_mesh_cycle_of_a_runup_and_coastdown() {
             to: to * RPM,
             duration: 0.05,
         };
-        let r = simulate(&m, &sp, &OnedParams::default()).unwrap();
+        let r = simulate(&m, &sp, &OnedParams::default(), &Control::none()).unwrap();
         let env = &r.envelopes;
         assert_eq!(env.len(), 46);
         let rising = env.speed.windows(2).all(|w| w[1] > w[0]);
@@ -120,7 +121,7 @@ fn max_f(v: &[f64]) -> f64 {
 fn bad_inputs_are_refused_with_value_and_range() {
     let ok = linear_model(3.8e8, 0.05, 1000.0, 16);
     let sp = run_for(&ok, 100.0, 10.0);
-    let err = |m: &OnedModel, p: &OnedParams| simulate(m, &sp, p).unwrap_err().to_string();
+    let err = |m: &OnedModel, p: &OnedParams| simulate(m, &sp, p, &Control::none()).unwrap_err().to_string();
     let p = OnedParams::default();
     let mut m = ok.clone();
     m.inertia1 = 0.0;
@@ -160,7 +161,7 @@ fn bad_inputs_are_refused_with_value_and_range() {
         speed: -1.0,
         duration: 1.0,
     };
-    assert!(simulate(&ok, &sp0, &p)
+    assert!(simulate(&ok, &sp0, &p, &Control::none())
         .unwrap_err()
         .to_string()
         .contains("speed -1 rad/s"));
@@ -177,7 +178,7 @@ fn the_mesh_phase_follows_the_integrated_speed() {
         to: 3000.0 * RPM,
         duration: 0.05,
     };
-    let r = simulate(&m, &sp, &params(32.0, Record::all())).unwrap();
+    let r = simulate(&m, &sp, &params(32.0, Record::all()), &Control::none()).unwrap();
     for (i, t) in r.time().iter().enumerate() {
         let p = crate::sweep::mesh_phase(28, sp.angle(*t));
         let d = (r.phase[i] - p).abs();
@@ -212,7 +213,7 @@ fn a_runup_passes_the_primary_resonance_at_the_frequency_response_peak() {
         envelopes: true,
         ..Record::none()
     };
-    let r = simulate(&m, &sp, &params(32.0, rec)).unwrap();
+    let r = simulate(&m, &sp, &params(32.0, rec), &Control::none()).unwrap();
     let env = &r.envelopes;
     let amp: Vec<f64> = (0..env.len())
         .map(|i| 0.5 * (env.force_max[i] - env.force_min[i]))
@@ -246,23 +247,28 @@ fn a_runup_passes_the_primary_resonance_at_the_frequency_response_peak() {
 
 #[test]
 fn a_stop_request_keeps_the_partial_result() {
-    // The stop request is polled every 4096 steps; answering yes at the third poll stops the
-    // run after exactly 3·4096 steps with everything recorded until then (the process-wide
-    // Ctrl-C flag is not used here: tests run in parallel and share it).
+    // The stop token is polled every 4096 steps, just after the progress report; a progress
+    // callback that stops the token at the third report stops the run after exactly 3·4096
+    // steps with everything recorded until then (the token is this run's own: tests run in
+    // parallel).
     let m = paper_model();
     let sp = SpeedProfile::Constant {
         speed: 3000.0 * RPM,
         duration: 1.0, // 1400 mesh cycles, 44800 steps
     };
-    let mut polls = 0;
-    let mut stop = || {
-        polls += 1;
-        polls == 3
-    };
-    let r = simulate_until(&m, &sp, &params(30.0, Record::default()), &mut stop).unwrap();
-    assert!(r.interrupted && r.divergence.is_none());
-    assert_eq!(r.steps, 3 * 4096);
-    assert!(r.planned_steps > r.steps);
+    let token = StopToken::new();
+    let stopper = token.clone();
+    let control = Control::none()
+        .with_stop(token)
+        .with_progress_fn(move |_, done, _| {
+            if done >= 3 * 4096 {
+                stopper.stop();
+            }
+        });
+    let r = simulate(&m, &sp, &params(30.0, Record::default()), &control).unwrap();
+    assert!(r.run.interrupted && r.run.divergence.is_none());
+    assert_eq!(r.run.steps, 3 * 4096);
+    assert!(r.run.planned_steps > r.run.steps);
     assert_eq!(r.mesh_force.len(), 3 * 4096 + 1);
     assert_eq!(r.time().len(), r.mesh_force.len());
     // 3·4096 steps at 30 per mesh period is 409.6 cycles: 409 completed.
