@@ -274,3 +274,71 @@ fn a_stop_request_keeps_the_partial_result() {
     // 3·4096 steps at 30 per mesh period is 409.6 cycles: 409 completed.
     assert_eq!(r.envelopes.len(), 409);
 }
+
+#[test]
+fn stop_tokens_are_independent_and_progress_ends_at_the_total() {
+    // Two runs at once on two threads. Run A's progress callback, at its second report
+    // (2·4096 steps), hands over to a third thread, which stops A's token; the poll right after
+    // the report sees it, so A ends after exactly 2·4096 steps. Run B has its own token and
+    // completes; its progress reports start at 0, never decrease and end at the planned steps.
+    use std::sync::{mpsc, Arc, Mutex};
+    let m = paper_model();
+    let sp = SpeedProfile::Constant {
+        speed: 3000.0 * RPM,
+        duration: 1.0, // 44800 steps at 32 per mesh period
+    };
+    let p = params(32.0, Record::none());
+    let (token_a, token_b) = (StopToken::new(), StopToken::new());
+    let (ask, asked) = mpsc::channel::<()>();
+    let (ack, acked) = mpsc::channel::<()>();
+    let stopper = {
+        let token = token_a.clone();
+        std::thread::spawn(move || {
+            asked.recv().unwrap();
+            token.stop();
+            ack.send(()).unwrap();
+        })
+    };
+    let ask = Mutex::new(ask);
+    let acked = Mutex::new(acked);
+    let control_a = Control::none()
+        .with_stop(token_a.clone())
+        .with_progress_fn(move |_, done, _| {
+            if done == 2 * 4096 {
+                ask.lock().unwrap().send(()).unwrap();
+                acked.lock().unwrap().recv().unwrap();
+            }
+        });
+    let seen = Arc::new(Mutex::new(Vec::<(u64, u64)>::new()));
+    let log = Arc::clone(&seen);
+    let control_b = Control::none()
+        .with_stop(token_b.clone())
+        .with_progress_fn(move |what, done, total| {
+            assert_eq!(what, "1D run");
+            log.lock().unwrap().push((done, total));
+        });
+    let (ra, rb) = std::thread::scope(|s| {
+        let a = s.spawn(|| simulate(&m, &sp, &p, &control_a).unwrap());
+        let b = s.spawn(|| simulate(&m, &sp, &p, &control_b).unwrap());
+        (a.join().unwrap(), b.join().unwrap())
+    });
+    stopper.join().unwrap();
+    assert!(ra.run.interrupted && token_a.is_stopped());
+    assert_eq!(ra.run.steps, 2 * 4096);
+    assert!(!rb.run.interrupted && !token_b.is_stopped());
+    assert_eq!(rb.run.steps, rb.run.planned_steps);
+    assert_eq!(
+        rb.run.status(),
+        None,
+        "a complete run has no stop message"
+    );
+    let seen = seen.lock().unwrap();
+    let total = rb.run.planned_steps as u64;
+    assert_eq!(seen.first(), Some(&(0, total)));
+    assert_eq!(seen.last(), Some(&(total, total)));
+    assert!(seen.windows(2).all(|w| w[0].0 < w[1].0 && w[1].1 == total));
+    assert_eq!(seen.len() as u64, 1 + total / 4096 + 1);
+    // The same run without a control gives the same numbers.
+    let plain = simulate(&m, &sp, &p, &Control::none()).unwrap();
+    assert_eq!(plain.max_force.to_bits(), rb.max_force.to_bits());
+}
