@@ -25,7 +25,7 @@
 //! let probe = Series::time("mesh force", "N", t.clone(), probe).unwrap();
 //! let speed = Series::time("speed", "rad/s", t.clone(), t.iter().map(|&t| w(t)).collect()).unwrap();
 //! let params = SpectrogramParams { db_reference: Some(1.0), ..Default::default() };
-//! let sg = spectrogram(&probe, &params).unwrap().with_speed(&speed).unwrap();
+//! let sg = spectrogram(&probe, &params, &geardyn::control::Control::none()).unwrap().with_speed(&speed).unwrap();
 //! let svg = spectrogram_svg(&sg, XAxis::Speed, &[28.0, 56.0], &HeatmapOptions::default()).unwrap();
 //! assert!(svg.starts_with("<svg") && svg.contains("28×"));
 //! ```

@@ -261,7 +261,7 @@ fn run(
     let params = params_of(b, &sys, map)?;
     let r = dynamics::simulate(&sys, sweep, &params, &run_control::control())
         .map_err(|e| b.located(&e.to_string()))?;
-    super::api_oned::warn_run(ctx, nc, &r.run);
+    super::api_oned_results::warn_run(ctx, nc, &r.run);
     let time = Arc::new(r.time());
     Ok(Run3d {
         results: Arc::new(r),
@@ -313,7 +313,7 @@ fn summary(r: &Run3d) -> String {
             fmt_num(100.0 * m.contact_loss_share)
         ));
     }
-    s.push_str(&super::api_oned::stop_note(&x.run));
+    s.push_str(&super::api_oned_results::stop_note(&x.run));
     s
 }
 

@@ -124,8 +124,14 @@ fn tracks(s: &Series, map: &Map) -> RResult<Array> {
             ))
         }
     };
-    let t = track_orders(s, r.get(), &orders, &order_params(&o, "order_track")?, &super::run_control::control())
-        .map_err(sig_err("order_track"))?;
+    let t = track_orders(
+        s,
+        r.get(),
+        &orders,
+        &order_params(&o, "order_track")?,
+        &super::run_control::control(),
+    )
+    .map_err(sig_err("order_track"))?;
     Ok(t.iter()
         .map(|tr| {
             let mut ser = tr.to_series();
@@ -146,7 +152,13 @@ fn map_of(s: &Series, map: &Map) -> RResult<OrderMapObj> {
         &[REFERENCE, ORDER, SPECTRAL, PICTURE, &["max_order"]].concat(),
     )?;
     let r = RefOwned::parse(&o, s, "order_map")?;
-    let m = order_map(s, r.get(), &order_params(&o, "order_map")?, &super::run_control::control()).map_err(sig_err("order_map"))?;
+    let m = order_map(
+        s,
+        r.get(),
+        &order_params(&o, "order_map")?,
+        &super::run_control::control(),
+    )
+    .map_err(sig_err("order_map"))?;
     Ok(OrderMapObj {
         map: Arc::new(m),
         opts: heat_opts(&o, "order_map")?,

@@ -159,7 +159,8 @@ pub fn make_spectrogram(signal: &Series, o: &Opts, func: &'static str) -> RResul
         db_reference,
         remove_mean,
     };
-    let mut sg = spectrogram(signal, &params, &super::run_control::control()).map_err(sig_err(func))?;
+    let mut sg =
+        spectrogram(signal, &params, &super::run_control::control()).map_err(sig_err(func))?;
     let speed = o.get("speed");
     if let Some(v) = speed {
         if let Some(s) = v.read_lock::<Series>() {

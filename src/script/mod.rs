@@ -18,6 +18,7 @@ mod api_dyn;
 mod api_gear;
 mod api_io;
 mod api_oned;
+mod api_oned_results;
 mod api_order;
 mod api_plot;
 mod api_report;

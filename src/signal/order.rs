@@ -334,8 +334,14 @@ mod tests {
             revolutions: 4,
             ..Default::default()
         };
-        let tracks =
-            track_orders(&s, Reference::Speed(&speed), &[28.0, 56.0, 2.0], &params, &Control::none()).unwrap();
+        let tracks = track_orders(
+            &s,
+            Reference::Speed(&speed),
+            &[28.0, 56.0, 2.0],
+            &params,
+            &Control::none(),
+        )
+        .unwrap();
         let mut worst = [0.0f64; 3];
         for (b, &w) in tracks[0].speed.iter().enumerate() {
             let expected = [amp28(w), 0.5, 0.2];
@@ -392,7 +398,8 @@ mod tests {
                 kind: SpectrumKind::Rms,
                 ..p.clone()
             },
-        &Control::none(), )
+            &Control::none(),
+        )
         .unwrap();
         let pow = track_orders(
             &s,
@@ -402,7 +409,8 @@ mod tests {
                 kind: SpectrumKind::Power,
                 ..p.clone()
             },
-        &Control::none(), )
+            &Control::none(),
+        )
         .unwrap();
         for ((a, r), q) in a[0].values.iter().zip(&rms[0].values).zip(&pow[0].values) {
             assert!((r - a / 2f64.sqrt()).abs() < 1e-12);
@@ -411,7 +419,13 @@ mod tests {
         assert!(track_orders(&s, Reference::Speed(&speed), &[0.0], &p, &Control::none()).is_err());
         // Order 2000 at 3000 rpm is 100 kHz, above the 25 kHz Nyquist frequency: refused.
         assert!(matches!(
-            track_orders(&s, Reference::Speed(&speed), &[2000.0], &p, &Control::none()),
+            track_orders(
+                &s,
+                Reference::Speed(&speed),
+                &[2000.0],
+                &p,
+                &Control::none()
+            ),
             Err(SignalError::OutOfRange { .. })
         ));
         let long = OrderParams {
@@ -419,12 +433,24 @@ mod tests {
             ..Default::default()
         };
         assert!(matches!(
-            track_orders(&s, Reference::Speed(&speed), &[28.0], &long, &Control::none()),
+            track_orders(
+                &s,
+                Reference::Speed(&speed),
+                &[28.0],
+                &long,
+                &Control::none()
+            ),
             Err(SignalError::Insufficient { .. })
         ));
         let short_ref = Series::time("speed", "rad/s", vec![0.0, 1.0], vec![100.0, 100.0]).unwrap();
         assert!(matches!(
-            track_orders(&s, Reference::Speed(&short_ref), &[28.0], &p, &Control::none()),
+            track_orders(
+                &s,
+                Reference::Speed(&short_ref),
+                &[28.0],
+                &p,
+                &Control::none()
+            ),
             Err(SignalError::ReferenceSpan { .. })
         ));
     }

@@ -227,7 +227,11 @@ impl MeshEnvelopes {
 
     /// Bytes held by the recorded envelopes (8 per value).
     pub fn bytes(&self) -> usize {
-        8 * self.columns().iter().map(|(_, _, v)| v.len()).sum::<usize>()
+        8 * self
+            .columns()
+            .iter()
+            .map(|(_, _, v)| v.len())
+            .sum::<usize>()
             + 8 * (self.time.len() + self.speed.len())
     }
 

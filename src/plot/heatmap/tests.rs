@@ -1,11 +1,11 @@
 //! Tests of the heatmap, line-chart and waterfall renderers.
 
-use crate::control::Control;
 use super::lines::*;
 use super::svg::{nice_ticks, tick_label};
 use super::waterfall::*;
 use super::xmlcheck::check_xml;
 use super::*;
+use crate::control::Control;
 use crate::series::Series;
 use crate::signal::stft::{spectrogram, FrameLength, SpectrogramParams, XAxis};
 use crate::units::RPM;
@@ -178,7 +178,8 @@ fn a_two_million_sample_spectrogram_stays_under_two_megabytes() {
             db_reference: Some(1.0),
             ..Default::default()
         },
-    &Control::none(), )
+        &Control::none(),
+    )
     .unwrap();
     assert!(sg.frames() > 900 && sg.bins() == 2049);
     let svg = render(

@@ -265,7 +265,14 @@ mod tests {
             ..Default::default()
         };
         let map = order_map(&s, Reference::Speed(&speed), &params, &Control::none()).unwrap();
-        let tracks = track_orders(&s, Reference::Speed(&speed), &[28.0], &params, &Control::none()).unwrap();
+        let tracks = track_orders(
+            &s,
+            Reference::Speed(&speed),
+            &[28.0],
+            &params,
+            &Control::none(),
+        )
+        .unwrap();
         let no = map.order.len();
         assert_eq!(no, 257);
         assert_eq!(map.speed.len(), tracks[0].speed.len());

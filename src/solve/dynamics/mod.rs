@@ -67,6 +67,7 @@
 mod bench;
 mod laws;
 pub mod newmark;
+mod plan;
 pub mod probes;
 pub mod reduction;
 pub mod results;

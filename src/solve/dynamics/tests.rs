@@ -1,8 +1,8 @@
 //! Tests of the 3D integrator against independent references (dense solves, Newmark theory,
 //! the statics solver, the 1D model, the full model).
 
-use crate::control::Control;
 use super::*;
+use crate::control::Control;
 use crate::fe::sparse::to_dense;
 use crate::fe::{assemble, System};
 use crate::model::{DampingSpec, GearboxSpec};

@@ -1,8 +1,8 @@
 //! Tests against the 1D model, the statics solver and the full model, and of multi-mesh trains.
 
-use crate::control::Control;
 use super::tests::{all_dofs, dense_solve, matvec, small_spec, sys_of};
 use super::*;
+use crate::control::Control;
 use crate::fe::sparse::to_dense;
 use crate::material::Material;
 use crate::model::{
@@ -88,8 +88,20 @@ fn reduced_model_matches_the_full_model_on_mesh_force() {
         to: 8000.0 * RPM,
         duration: 0.1,
     };
-    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full), &Control::none()).unwrap();
-    let red = simulate(&sys, &sweep, &paper_params(Reduction::Cutoff(20_000.0)), &Control::none()).unwrap();
+    let full = simulate(
+        &sys,
+        &sweep,
+        &paper_params(Reduction::Full),
+        &Control::none(),
+    )
+    .unwrap();
+    let red = simulate(
+        &sys,
+        &sweep,
+        &paper_params(Reduction::Cutoff(20_000.0)),
+        &Control::none(),
+    )
+    .unwrap();
     let fs = full.meshes[0].static_force;
     let (a, b) = (&full.probes[0].values, &red.probes[0].values);
     let err = a

@@ -1,8 +1,8 @@
 //! The 3D model against the 1D model (`crate::solve::oned`) on very stiff shafts and bearings.
 
-use crate::control::Control;
 use super::tests::sys_of;
 use super::*;
+use crate::control::Control;
 use crate::fe::sparse::to_dense;
 use crate::fe::System;
 use crate::material::Material;

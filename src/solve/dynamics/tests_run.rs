@@ -1,8 +1,8 @@
 //! Tests of run control (stop request, divergence), probes against statics, and input errors.
 
-use crate::control::{Control, StopToken};
 use super::tests::{small_spec, sys_of};
 use super::*;
+use crate::control::{Control, StopToken};
 use crate::solve::oned::MeshStiffness;
 use crate::sweep::SpeedProfile;
 use crate::units::{MM, RPM};
@@ -176,7 +176,8 @@ fn bad_inputs_are_refused_with_their_values() {
             steps_per_mesh: 0.5,
             ..DynamicsParams::default()
         },
-    &Control::none(), )
+        &Control::none(),
+    )
     .unwrap_err();
     assert!(
         e.to_string()
@@ -194,7 +195,8 @@ fn bad_inputs_are_refused_with_their_values() {
             meshes: vec![law],
             ..DynamicsParams::default()
         },
-    &Control::none(), )
+        &Control::none(),
+    )
     .unwrap_err();
     assert!(
         e.to_string().contains("mesh `pair`: stiffness -1 N/m"),
@@ -208,7 +210,8 @@ fn bad_inputs_are_refused_with_their_values() {
             probes: p,
             ..DynamicsParams::default()
         },
-    &Control::none(), )
+        &Control::none(),
+    )
     .unwrap_err();
     assert!(
         e.to_string()
@@ -223,7 +226,8 @@ fn bad_inputs_are_refused_with_their_values() {
             probes: p,
             ..DynamicsParams::default()
         },
-    &Control::none(), )
+        &Control::none(),
+    )
     .unwrap_err();
     assert!(
         e.to_string()
@@ -237,7 +241,8 @@ fn bad_inputs_are_refused_with_their_values() {
             steps_per_mesh: 8.0,
             ..DynamicsParams::default()
         },
-    &Control::none(), )
+        &Control::none(),
+    )
     .unwrap();
     assert!(
         r.run.warnings.iter().any(|w| w.contains("coarser than 16")),
@@ -251,7 +256,8 @@ fn bad_inputs_are_refused_with_their_values() {
             reduction: Reduction::Cutoff(-5.0),
             ..DynamicsParams::default()
         },
-    &Control::none(), )
+        &Control::none(),
+    )
     .unwrap_err();
     assert!(
         e.to_string()
@@ -336,8 +342,20 @@ fn reduction_by_mode_count_on_a_fine_mesh_matches_the_full_model() {
         to: 6600.0 * RPM,
         duration: 0.02,
     };
-    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full), &Control::none()).unwrap();
-    let red = simulate(&sys, &sweep, &paper_params(Reduction::Modes(22)), &Control::none()).unwrap();
+    let full = simulate(
+        &sys,
+        &sweep,
+        &paper_params(Reduction::Full),
+        &Control::none(),
+    )
+    .unwrap();
+    let red = simulate(
+        &sys,
+        &sweep,
+        &paper_params(Reduction::Modes(22)),
+        &Control::none(),
+    )
+    .unwrap();
     let fs = full.meshes[0].static_force;
     let err = full.probes[0]
         .values
@@ -420,8 +438,20 @@ fn free_rolling_train_runs_full_and_reduced() {
         to: 8000.0 * RPM,
         duration: 0.05,
     };
-    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full), &Control::none()).unwrap();
-    let red = simulate(&sys, &sweep, &paper_params(Reduction::Cutoff(20_000.0)), &Control::none()).unwrap();
+    let full = simulate(
+        &sys,
+        &sweep,
+        &paper_params(Reduction::Full),
+        &Control::none(),
+    )
+    .unwrap();
+    let red = simulate(
+        &sys,
+        &sweep,
+        &paper_params(Reduction::Cutoff(20_000.0)),
+        &Control::none(),
+    )
+    .unwrap();
     let fs = full.meshes[0].static_force;
     let expect = 100.0 / r1 / (1.0 - sys.meshes[0].geometry.normal[2].powi(2)).sqrt();
     assert!((fs - expect).abs() < 1e-6 * expect, "{fs} vs {expect}");
@@ -467,8 +497,20 @@ fn reduced_model_with_coupled_damping_matches_the_full_model() {
         to: 8000.0 * RPM,
         duration: 0.05,
     };
-    let full = simulate(&sys, &sweep, &paper_params(Reduction::Full), &Control::none()).unwrap();
-    let red = simulate(&sys, &sweep, &paper_params(Reduction::Cutoff(20_000.0)), &Control::none()).unwrap();
+    let full = simulate(
+        &sys,
+        &sweep,
+        &paper_params(Reduction::Full),
+        &Control::none(),
+    )
+    .unwrap();
+    let red = simulate(
+        &sys,
+        &sweep,
+        &paper_params(Reduction::Cutoff(20_000.0)),
+        &Control::none(),
+    )
+    .unwrap();
     let fs = full.meshes[0].static_force;
     let err = full.probes[0]
         .values

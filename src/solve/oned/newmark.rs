@@ -30,11 +30,11 @@
 //! (δ = b + F/k, zero relative velocity, zero acceleration), so a constant-stiffness model at
 //! constant torque stays exactly at rest; or at a given DTE and velocity.
 
-use super::prepare::Mesh;
+use super::prepare::{Mesh, Prepared};
 use super::results::{Divergence, OnedResults, Rec, Record};
 use super::{OnedError, OnedModel};
 use crate::control::Control;
-use crate::solve::run::{poll, EnvelopeRecorder, RunRecord, POLL_MASK};
+use crate::solve::run::{poll, EnvelopeRecorder, POLL_MASK};
 use crate::sweep::{SpeedClock, SpeedProfile};
 use std::f64::consts::PI;
 
@@ -76,7 +76,7 @@ impl Default for OnedParams {
 }
 
 /// Largest number of recorded samples per series (2²⁸, 2 GiB per `f64` series).
-const MAX_SAMPLES: u64 = 1 << 28;
+pub(crate) const MAX_SAMPLES: u64 = 1 << 28;
 /// A run stops as diverged once |δ| exceeds this multiple of the reference deflection.
 const DIVERGENCE_FACTOR: f64 = 1e4;
 /// What progress reports of a run are labelled.
@@ -223,7 +223,7 @@ pub(crate) fn plan(speed: &SpeedProfile, teeth: u32, spm: f64) -> (usize, f64) {
     (n, duration / n as f64)
 }
 
-fn check_params(p: &OnedParams) -> Result<(), OnedError> {
+pub(crate) fn check_params(p: &OnedParams) -> Result<(), OnedError> {
     if !(p.steps_per_mesh >= 1.0 && p.steps_per_mesh <= 1e5) {
         return Err(OnedError::Param {
             what: "steps_per_mesh",
@@ -337,28 +337,6 @@ pub fn simulate(
     Ok(prep.results(tally, rec, env))
 }
 
-/// A validated run ready to step: the plan, the prepared mesh, the initial state and limits.
-struct Prepared<'a> {
-    model: &'a OnedModel,
-    speed: &'a SpeedProfile,
-    mesh: Mesh,
-    coef: Coef,
-    /// The run record so far: step, plan, decimation, warnings on the inputs.
-    run: RunRecord,
-    /// Samples per recorded series.
-    samples: usize,
-    /// True when any series is recorded.
-    any_series: bool,
-    /// Mesh cycles of the whole run.
-    total_cycles: f64,
-    /// Initial speed (rad/s), state and step output.
-    w0: f64,
-    st0: State,
-    out0: Out,
-    /// Divergence limit on |δ| (m).
-    limit: f64,
-}
-
 /// What the step loop tallied over the steps taken.
 struct Tally {
     taken: usize,
@@ -370,98 +348,7 @@ struct Tally {
     stopped: bool,
 }
 
-impl<'a> Prepared<'a> {
-    /// Validate the inputs, plan the steps, check the recording size and set the initial state.
-    fn new(
-        model: &'a OnedModel,
-        speed: &'a SpeedProfile,
-        params: &OnedParams,
-    ) -> Result<Self, OnedError> {
-        speed.validate()?;
-        check_params(params)?;
-        let mesh = Mesh::new(model)?;
-        let spm = params.steps_per_mesh;
-        let (n_steps, dt) = plan(speed, mesh.teeth, spm);
-        let every = params.record.every;
-        let r = &params.record;
-        let any_series = r.speed
-            || r.phase
-            || r.dte
-            || r.dte_velocity
-            || r.deflection
-            || r.elastic_force
-            || r.mesh_force
-            || r.contact;
-        let samples = (n_steps / every) as u64 + 1;
-        if any_series && samples > MAX_SAMPLES {
-            return Err(OnedError::TooManySamples {
-                what: "samples per series",
-                samples,
-                steps: n_steps as u64,
-                limit: MAX_SAMPLES,
-                hint: "record every n-th step with a larger `every`",
-            });
-        }
-        let total_cycles = mesh.teeth as f64 / (2.0 * PI) * speed.angle(speed.duration());
-        if r.envelopes && total_cycles > MAX_SAMPLES as f64 {
-            return Err(OnedError::TooManySamples {
-                what: "mesh-cycle envelopes",
-                samples: total_cycles as u64,
-                steps: n_steps as u64,
-                limit: MAX_SAMPLES,
-                hint: "switch the envelopes off",
-            });
-        }
-        let mut run = RunRecord::new(dt, n_steps, spm, every);
-        run.warnings = step_warnings(&mesh, dt, spm, speed.max_speed());
-        run.warnings.extend(input_warnings(model));
-
-        // Initial state at t = 0 (θ1 = 0, φ = 0).
-        let zf = mesh.teeth as f64 / (2.0 * PI);
-        let (_, w0, _) = SpeedClock::new(speed).at(0.0);
-        let tq0 = mesh
-            .const_torque
-            .unwrap_or_else(|| model.torque.torque(0.0));
-        let f0 = tq0 * (1.0 / mesh.r_b1);
-        let (e0, de0) = mesh.exc.eval(0.0, tq0);
-        let edot0 = de0 * zf * w0;
-        let (x0, v0) = match params.initial {
-            InitialState::Static => (e0 + static_deflection(&mesh, 0.0, tq0, f0), edot0),
-            InitialState::Given { dte, velocity } => (dte, velocity),
-        };
-        let (el0, c0) = mesh_law(&mesh, x0 - e0, 0.0, tq0);
-        let st0 = State {
-            x: x0,
-            v: v0,
-            a: (f0 - el0 - mesh.c * (v0 - edot0)) / mesh.m,
-        };
-        let out0 = Out {
-            delta: x0 - e0,
-            elastic: el0,
-            total: el0 + mesh.c * (v0 - edot0),
-            contact: c0,
-        };
-        let limit = {
-            let (lo, hi) = model.torque.range();
-            divergence_limit(&mesh, lo.abs().max(hi.abs()) / mesh.r_b1, x0)
-        };
-        let coef = Coef::new(&mesh, dt);
-        Ok(Prepared {
-            model,
-            speed,
-            mesh,
-            coef,
-            run,
-            samples: samples as usize,
-            any_series,
-            total_cycles,
-            w0,
-            st0,
-            out0,
-            limit,
-        })
-    }
-
+impl Prepared<'_> {
     /// The results from the tallies and the recordings.
     fn results(self, t: Tally, rec: Rec, env: EnvelopeRecorder) -> OnedResults {
         let mut run = self.run;

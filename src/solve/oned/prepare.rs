@@ -1,8 +1,16 @@
 //! The model prepared for the hot loop: stiffness and excitation laws with tables pre-sliced
-//! at a constant torque (or interpolated in torque each step when it varies), and constants.
+//! at a constant torque (or interpolated in torque each step when it varies), and constants;
+//! and a run prepared for its step loop ([`Prepared`]: plan, checks, initial state).
 
+use super::newmark::{
+    check_params, divergence_limit, input_warnings, mesh_law, plan, static_deflection,
+    step_warnings, Coef, InitialState, OnedParams, Out, State, MAX_SAMPLES,
+};
 use super::{Excitation, MeshStiffness, OnedError, OnedModel};
+use crate::solve::run::RunRecord;
+use crate::sweep::{SpeedClock, SpeedProfile};
 use crate::table::{periodic_lerp, periodic_lerp_slope, PhaseTable};
+use std::f64::consts::PI;
 
 /// A stiffness law prepared for the hot loop.
 #[derive(Clone, Debug)]
@@ -202,6 +210,127 @@ impl Mesh {
             exc,
             const_torque,
             k_range: (d0.min(b0), d1.max(b1)),
+        })
+    }
+}
+
+/// A validated run ready to step: the plan, the prepared mesh, the initial state and limits.
+pub(crate) struct Prepared<'a> {
+    /// The model.
+    pub model: &'a OnedModel,
+    /// The speed profile.
+    pub speed: &'a SpeedProfile,
+    /// The model prepared for the hot loop.
+    pub mesh: Mesh,
+    /// Newmark coefficients of the step.
+    pub coef: Coef,
+    /// The run record so far: step, plan, decimation, warnings on the inputs.
+    pub run: RunRecord,
+    /// Samples per recorded series.
+    pub samples: usize,
+    /// True when any series is recorded.
+    pub any_series: bool,
+    /// Mesh cycles of the whole run.
+    pub total_cycles: f64,
+    /// Initial speed (rad/s).
+    pub w0: f64,
+    /// Initial state (m, m/s, m/s²).
+    pub st0: State,
+    /// Initial mesh deflection, forces and contact state.
+    pub out0: Out,
+    /// Divergence limit on |δ| (m).
+    pub limit: f64,
+}
+
+impl<'a> Prepared<'a> {
+    /// Validate the inputs, plan the steps, check the recording size and set the initial state.
+    pub(crate) fn new(
+        model: &'a OnedModel,
+        speed: &'a SpeedProfile,
+        params: &OnedParams,
+    ) -> Result<Self, OnedError> {
+        speed.validate()?;
+        check_params(params)?;
+        let mesh = Mesh::new(model)?;
+        let spm = params.steps_per_mesh;
+        let (n_steps, dt) = plan(speed, mesh.teeth, spm);
+        let every = params.record.every;
+        let r = &params.record;
+        let any_series = r.speed
+            || r.phase
+            || r.dte
+            || r.dte_velocity
+            || r.deflection
+            || r.elastic_force
+            || r.mesh_force
+            || r.contact;
+        let samples = (n_steps / every) as u64 + 1;
+        if any_series && samples > MAX_SAMPLES {
+            return Err(OnedError::TooManySamples {
+                what: "samples per series",
+                samples,
+                steps: n_steps as u64,
+                limit: MAX_SAMPLES,
+                hint: "record every n-th step with a larger `every`",
+            });
+        }
+        let total_cycles = mesh.teeth as f64 / (2.0 * PI) * speed.angle(speed.duration());
+        if r.envelopes && total_cycles > MAX_SAMPLES as f64 {
+            return Err(OnedError::TooManySamples {
+                what: "mesh-cycle envelopes",
+                samples: total_cycles as u64,
+                steps: n_steps as u64,
+                limit: MAX_SAMPLES,
+                hint: "switch the envelopes off",
+            });
+        }
+        let mut run = RunRecord::new(dt, n_steps, spm, every);
+        run.warnings = step_warnings(&mesh, dt, spm, speed.max_speed());
+        run.warnings.extend(input_warnings(model));
+
+        // Initial state at t = 0 (θ1 = 0, φ = 0).
+        let zf = mesh.teeth as f64 / (2.0 * PI);
+        let (_, w0, _) = SpeedClock::new(speed).at(0.0);
+        let tq0 = mesh
+            .const_torque
+            .unwrap_or_else(|| model.torque.torque(0.0));
+        let f0 = tq0 * (1.0 / mesh.r_b1);
+        let (e0, de0) = mesh.exc.eval(0.0, tq0);
+        let edot0 = de0 * zf * w0;
+        let (x0, v0) = match params.initial {
+            InitialState::Static => (e0 + static_deflection(&mesh, 0.0, tq0, f0), edot0),
+            InitialState::Given { dte, velocity } => (dte, velocity),
+        };
+        let (el0, c0) = mesh_law(&mesh, x0 - e0, 0.0, tq0);
+        let st0 = State {
+            x: x0,
+            v: v0,
+            a: (f0 - el0 - mesh.c * (v0 - edot0)) / mesh.m,
+        };
+        let out0 = Out {
+            delta: x0 - e0,
+            elastic: el0,
+            total: el0 + mesh.c * (v0 - edot0),
+            contact: c0,
+        };
+        let limit = {
+            let (lo, hi) = model.torque.range();
+            divergence_limit(&mesh, lo.abs().max(hi.abs()) / mesh.r_b1, x0)
+        };
+        let coef = Coef::new(&mesh, dt);
+        Ok(Prepared {
+            model,
+            speed,
+            mesh,
+            coef,
+            run,
+            samples: samples as usize,
+            any_series,
+            total_cycles,
+            w0,
+            st0,
+            out0,
+            limit,
         })
     }
 }

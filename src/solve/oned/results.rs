@@ -396,7 +396,8 @@ mod tests {
                 },
                 ..OnedParams::default()
             },
-        &Control::none(), )
+            &Control::none(),
+        )
         .unwrap();
         assert_eq!(r.run.steps, 640);
         assert_eq!(r.samples(), 65);
@@ -431,7 +432,8 @@ mod tests {
             &m,
             &run_for(&m, 3000.0, 20.0),
             &params(32.0, Record::none()),
-        &Control::none(), )
+            &Control::none(),
+        )
         .unwrap();
         assert!(r.series(Quantity::Dte).is_none());
         assert_eq!(r.bytes_per_sample(), 0);

@@ -3,8 +3,8 @@
 mod nonlinear;
 mod runs;
 
-use crate::control::Control;
 use super::*;
+use crate::control::Control;
 use crate::sweep::SpeedProfile;
 
 #[test]
@@ -124,7 +124,13 @@ fn static_equilibrium_with_constant_stiffness_stays_at_rest() {
     // T/r_b1 up to roundoff (1e-12 relative allows ~1e4 ulp of the K̂x cancellation).
     let mut m = linear_model(3.8e8, 0.05, 3800.0, 20);
     m.backlash = 40e-6;
-    let r = simulate(&m, &run_for(&m, 100.0, 200.0), &params(32.0, Record::all()), &Control::none()).unwrap();
+    let r = simulate(
+        &m,
+        &run_for(&m, 100.0, 200.0),
+        &params(32.0, Record::all()),
+        &Control::none(),
+    )
+    .unwrap();
     let f = m.static_force(190.0);
     assert_eq!(r.static_force, f);
     let worst = r
@@ -161,7 +167,13 @@ fn slow_runs_follow_the_quasi_static_solution() {
     let ea = 1e-6;
     m.excitation = Excitation::Ste;
     m.ste = Some(PhaseTable::single(row(256, |p| 7e-6 + ea * p.cos())).unwrap());
-    let r = simulate(&m, &run_for(&m, w, 5.0), &params(64.0, Record::all()), &Control::none()).unwrap();
+    let r = simulate(
+        &m,
+        &run_for(&m, w, 5.0),
+        &params(64.0, Record::all()),
+        &Control::none(),
+    )
+    .unwrap();
     let worst = r
         .dte
         .iter()
@@ -182,7 +194,13 @@ fn slow_runs_follow_the_quasi_static_solution() {
         }))
         .unwrap(),
     );
-    let r = simulate(&p, &run_for(&p, w, 5.0), &params(64.0, Record::all()), &Control::none()).unwrap();
+    let r = simulate(
+        &p,
+        &run_for(&p, w, 5.0),
+        &params(64.0, Record::all()),
+        &Control::none(),
+    )
+    .unwrap();
     let worst = r
         .elastic_force
         .iter()
@@ -372,9 +390,14 @@ fn peak_force_converges_at_second_order() {
         .iter()
         .map(|&spm| {
             refined_peak(
-                &simulate(&m, &sp, &params(spm, Record::forces_and_dte()), &Control::none())
-                    .unwrap()
-                    .mesh_force,
+                &simulate(
+                    &m,
+                    &sp,
+                    &params(spm, Record::forces_and_dte()),
+                    &Control::none(),
+                )
+                .unwrap()
+                .mesh_force,
             )
         })
         .collect();

@@ -1,8 +1,8 @@
 //! The nonlinear (backlash) model: contact-loss threshold, THEORY.md's KS1991 figure and an
 //! RK4 reference, hysteresis of steady sweeps, and the exact branch solve.
 
-use crate::control::Control;
 use super::{ks_model, linear_model, max_of, min_of, params, row, run_for, speed_at};
+use crate::control::Control;
 use crate::solve::oned::*;
 use crate::table::PhaseTable;
 
@@ -25,7 +25,8 @@ fn contact_loss_starts_once_the_amplitude_exceeds_the_static_deflection() {
             &m,
             &run_for(&m, speed_at(&m, 1.0), 150.0),
             &params(64.0, Record::all()),
-        &Control::none(), )
+            &Control::none(),
+        )
         .unwrap();
         let n = r.deflection.len();
         let tail = &r.deflection[n - 10 * 64..];

@@ -1,7 +1,7 @@
 //! Behaviour of a run: divergence, back flank, torque tables, envelopes, input errors.
 
-use crate::control::{Control, StopToken};
 use super::{linear_model, params, row, run_for, speed_at};
+use crate::control::{Control, StopToken};
 use crate::solve::oned::newmark::*;
 use crate::solve::oned::*;
 use crate::sweep::{SpeedProfile, TorqueProfile};
@@ -42,7 +42,13 @@ fn negative_torque_rests_on_the_back_flank_with_its_own_stiffness() {
     let mut m = linear_model(3.8e8, 0.05, -3800.0, 16);
     m.back_stiffness = Some(MeshStiffness::Constant(2e8));
     m.backlash = 30e-6;
-    let r = simulate(&m, &run_for(&m, 500.0, 50.0), &params(512.0, Record::all()), &Control::none()).unwrap();
+    let r = simulate(
+        &m,
+        &run_for(&m, 500.0, 50.0),
+        &params(512.0, Record::all()),
+        &Control::none(),
+    )
+    .unwrap();
     let f = -3800.0;
     for (i, d) in r.deflection.iter().enumerate() {
         assert!((d - (-15e-6 + f / 2e8)).abs() < 1e-12 * 35e-6, "{d}");
@@ -121,7 +127,11 @@ fn max_f(v: &[f64]) -> f64 {
 fn bad_inputs_are_refused_with_value_and_range() {
     let ok = linear_model(3.8e8, 0.05, 1000.0, 16);
     let sp = run_for(&ok, 100.0, 10.0);
-    let err = |m: &OnedModel, p: &OnedParams| simulate(m, &sp, p, &Control::none()).unwrap_err().to_string();
+    let err = |m: &OnedModel, p: &OnedParams| {
+        simulate(m, &sp, p, &Control::none())
+            .unwrap_err()
+            .to_string()
+    };
     let p = OnedParams::default();
     let mut m = ok.clone();
     m.inertia1 = 0.0;
@@ -301,22 +311,24 @@ fn stop_tokens_are_independent_and_progress_ends_at_the_total() {
     };
     let ask = Mutex::new(ask);
     let acked = Mutex::new(acked);
-    let control_a = Control::none()
-        .with_stop(token_a.clone())
-        .with_progress_fn(move |_, done, _| {
-            if done == 2 * 4096 {
-                ask.lock().unwrap().send(()).unwrap();
-                acked.lock().unwrap().recv().unwrap();
-            }
-        });
+    let control_a =
+        Control::none()
+            .with_stop(token_a.clone())
+            .with_progress_fn(move |_, done, _| {
+                if done == 2 * 4096 {
+                    ask.lock().unwrap().send(()).unwrap();
+                    acked.lock().unwrap().recv().unwrap();
+                }
+            });
     let seen = Arc::new(Mutex::new(Vec::<(u64, u64)>::new()));
     let log = Arc::clone(&seen);
-    let control_b = Control::none()
-        .with_stop(token_b.clone())
-        .with_progress_fn(move |what, done, total| {
-            assert_eq!(what, "1D run");
-            log.lock().unwrap().push((done, total));
-        });
+    let control_b =
+        Control::none()
+            .with_stop(token_b.clone())
+            .with_progress_fn(move |what, done, total| {
+                assert_eq!(what, "1D run");
+                log.lock().unwrap().push((done, total));
+            });
     let (ra, rb) = std::thread::scope(|s| {
         let a = s.spawn(|| simulate(&m, &sp, &p, &control_a).unwrap());
         let b = s.spawn(|| simulate(&m, &sp, &p, &control_b).unwrap());
@@ -327,11 +339,7 @@ fn stop_tokens_are_independent_and_progress_ends_at_the_total() {
     assert_eq!(ra.run.steps, 2 * 4096);
     assert!(!rb.run.interrupted && !token_b.is_stopped());
     assert_eq!(rb.run.steps, rb.run.planned_steps);
-    assert_eq!(
-        rb.run.status(),
-        None,
-        "a complete run has no stop message"
-    );
+    assert_eq!(rb.run.status(), None, "a complete run has no stop message");
     let seen = seen.lock().unwrap();
     let total = rb.run.planned_steps as u64;
     assert_eq!(seen.first(), Some(&(0, total)));
