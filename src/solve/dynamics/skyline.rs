@@ -147,7 +147,8 @@ impl Skyline {
     /// Solve A x = b in place (`b` becomes x), without allocating: A = U D Uᵀ with U unit
     /// lower triangular; both substitutions are column/row axpys, so the dependency chain
     /// between consecutive unknowns is one multiply-add.
-    #[inline]
+    // Out of line: inlined into the 3D step loop it made the loop 10–20 % slower.
+    #[inline(never)]
     pub fn solve_in_place(&self, b: &mut [f64]) {
         let n = self.n;
         // Forward, two columns at a time: y_{j+1} is finished by one multiply-add from y_j, then

@@ -197,7 +197,8 @@ pub(crate) struct LowRank {
 
 impl Space {
     /// r = s·F − K x − C v, modal damping included (scratch: one value per damped mode).
-    #[inline]
+    // Out of line: inlined into the 3D step loop it made the loop 10–20 % slower.
+    #[inline(never)]
     pub(crate) fn residual(
         &self,
         s: f64,
