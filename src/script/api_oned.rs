@@ -4,17 +4,16 @@
 use super::api_ste::{Ste, SteTab};
 use super::api_sweep::torque_of;
 use super::args::{count, engine_err, fail, floats, num, type_of, Opts, RResult};
-use super::{def, getter, warn_call, Ctx};
+use super::{def, getter, run_control, warn_call, Ctx};
 use crate::geometry::Pair;
-use crate::series::{fmt_num, Series};
+use crate::series::fmt_num;
 use crate::solve::oned::{
-    self, Damping, Excitation, MeshStiffness, OnedModel, OnedParams, OnedResults, Quantity, Record,
+    self, Damping, Excitation, MeshStiffness, OnedModel, OnedParams, OnedResults, Record,
     SteadyResults,
 };
 use crate::sweep::{SpeedProfile, TorqueProfile};
 use crate::table::PhaseTable;
-use crate::units::RPM;
-use rhai::{Array, Dynamic, Engine, Map, NativeCallContext, INT};
+use rhai::{Array, Dynamic, Engine, Map, NativeCallContext};
 use std::sync::Arc;
 
 /// A 1D run with its time axis shared by every series.
@@ -199,128 +198,6 @@ pub fn model_summary(m: &OnedModel) -> String {
     )
 }
 
-impl OnedRun {
-    fn series(&self, q: Quantity) -> RResult<Series> {
-        if !self.results.has(q) {
-            return fail(format!(
-                "the run did not record `{}`; run it with record: \"all\" or record: [\"{}\", …]",
-                q.name(),
-                q.name()
-            ));
-        }
-        Ok(Series::on_time(
-            &q.name().replace('_', " "),
-            q.unit(),
-            &self.time,
-            Arc::new(self.results.values(q)),
-        ))
-    }
-}
-
-/// Summary shown by `print(run)`.
-pub fn run_summary(r: &OnedRun) -> String {
-    let r = &r.results;
-    let mut s = format!(
-        "1D run: {} steps of {} µs ({} per mesh period at the top speed); static force {} N, max {} N, min {} N, dynamic factor {}; contact loss {} %, back contact {} %",
-        r.steps, fmt_num(r.step / 1e-6), fmt_num(r.steps_per_mesh), fmt_num(r.static_force), fmt_num(r.max_force), fmt_num(r.min_force),
-        fmt_num(r.dynamic_factor), fmt_num(100.0 * r.contact_loss_share), fmt_num(100.0 * r.back_contact_share),
-    );
-    s.push_str(&stop_notes(
-        r.interrupted,
-        r.steps,
-        r.planned_steps,
-        r.divergence.as_ref(),
-    ));
-    s
-}
-
-/// Summary lines of a run that stopped early (Ctrl-C or divergence), empty for a complete run;
-/// shared by the 1D and 3D results.
-pub fn stop_notes(
-    interrupted: bool,
-    steps: usize,
-    planned: usize,
-    divergence: Option<&crate::solve::Divergence>,
-) -> String {
-    let mut s = String::new();
-    if interrupted {
-        s.push_str(&format!(
-            "\n  interrupted after {steps} of {planned} steps: results are partial"
-        ));
-    }
-    if let Some(d) = divergence {
-        s.push_str(&format!(
-            "\n  diverged at t = {} s ({} rpm): {} = {} exceeded {}",
-            fmt_num(d.time),
-            fmt_num(d.speed / RPM),
-            d.quantity,
-            fmt_num(d.value),
-            fmt_num(d.limit)
-        ));
-    }
-    s
-}
-
-/// A series over speed (rad/s) redrawn over speed in rpm, for plots against rpm.
-pub fn over_rpm(s: &Series) -> Series {
-    Series {
-        x_name: "pinion speed".into(),
-        x_unit: "rpm".into(),
-        x: Arc::new(s.x.iter().map(|w| w / RPM).collect()),
-        ..s.clone()
-    }
-}
-
-/// One per-speed statistic of `e` as a series over speed (rad/s).
-fn per_speed(speed: &[f64], e: [&Vec<f64>; 6], name: &str, what: &str) -> RResult<Series> {
-    let (label, unit, y) = match name {
-        "force_max" => ("mesh force max", "N", e[0]),
-        "force_min" => ("mesh force min", "N", e[1]),
-        "force_rms" => ("mesh force rms", "N", e[2]),
-        "dte_max" => ("dte max", "m", e[3]),
-        "dte_min" => ("dte min", "m", e[4]),
-        "dte_rms" => ("dte rms", "m", e[5]),
-        _ => return fail(format!("{what}: \"{name}\" is unknown; use force_max, force_min, force_rms, dte_max, dte_min or dte_rms")),
-    };
-    Series::new(label, unit, "speed", "rad/s", speed.to_vec(), y.clone()).map_err(engine_err)
-}
-
-fn envelope_series(r: &OnedResults, name: &str) -> RResult<Series> {
-    let e = &r.envelopes;
-    if e.is_empty() {
-        return fail("envelope: the run did not record envelopes; run it with record: \"default\" or include \"envelopes\"");
-    }
-    per_speed(
-        &e.speed,
-        [
-            &e.force_max,
-            &e.force_min,
-            &e.force_rms,
-            &e.dte_max,
-            &e.dte_min,
-            &e.dte_rms,
-        ],
-        name,
-        "envelope",
-    )
-}
-
-fn steady_series(s: &SteadyResults, name: &str) -> RResult<Series> {
-    per_speed(
-        &s.speed,
-        [
-            &s.force_max,
-            &s.force_min,
-            &s.force_rms,
-            &s.dte_max,
-            &s.dte_min,
-            &s.dte_rms,
-        ],
-        name,
-        "steady",
-    )
-}
-
 /// Register the 1D model, its runs and steady points.
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<OnedModel>("oned");
@@ -386,259 +263,14 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             let settle = o.get("settle_cycles").map(|v| count(v, "steady: settle_cycles", 0)).transpose()?.unwrap_or(200);
             let measure = o.get("measure_cycles").map(|v| count(v, "steady: measure_cycles", 1)).transpose()?.unwrap_or(50);
             let spm = o.get("steps_per_mesh").map(|v| count(v, "steady: steps_per_mesh", 4)).transpose()?.unwrap_or(64);
-            let r = oned::steady(&m, &speeds, settle, measure, spm).map_err(engine_err)?;
+            let r = oned::steady(&m, &speeds, settle, measure, spm, &run_control::control()).map_err(engine_err)?;
             r.warnings.iter().for_each(|w| warn_call(&c, &nc, w));
             Ok(Steady(Arc::new(r)))
         });
 
-    for (name, q, doc) in [
-        (
-            "mesh_force",
-            Quantity::MeshForce,
-            "Total mesh force, elastic + damping, over time (N).",
-        ),
-        (
-            "elastic_force",
-            Quantity::ElasticForce,
-            "Elastic mesh force k·h(δ) over time (N).",
-        ),
-        (
-            "dte",
-            Quantity::Dte,
-            "Dynamic transmission error x = r_b1θ1 + r_b2θ2 over time (m).",
-        ),
-        (
-            "dte_velocity",
-            Quantity::DteVelocity,
-            "DTE velocity over time (m/s).",
-        ),
-        (
-            "deflection",
-            Quantity::Deflection,
-            "Mesh deflection δ = x − e over time (m).",
-        ),
-        ("speed", Quantity::Speed, "Pinion speed over time (rad/s)."),
-        (
-            "phase",
-            Quantity::Phase,
-            "Mesh phase over time (fraction of a mesh period).",
-        ),
-        (
-            "contact",
-            Quantity::Contact,
-            "Contact state over time: 1 drive, 0 none, −1 back.",
-        ),
-    ] {
-        getter(
-            engine,
-            "oned_results",
-            name,
-            "series",
-            doc,
-            move |r: &mut OnedRun| r.series(q),
-        );
-    }
-    getter(
-        engine,
-        "oned_results",
-        "time",
-        "series",
-        "Times of the recorded samples (s).",
-        |r: &mut OnedRun| Series::on_time("time", "s", &r.time, Arc::clone(&r.time)),
-    );
-    getter(
-        engine,
-        "oned_results",
-        "dynamic_factor",
-        "number",
-        "Largest total mesh force / static force (–).",
-        |r: &mut OnedRun| r.results.dynamic_factor,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "static_force",
-        "number",
-        "Static mesh force T/r_b1 (N).",
-        |r: &mut OnedRun| r.results.static_force,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "max_force",
-        "number",
-        "Largest total mesh force (N).",
-        |r: &mut OnedRun| r.results.max_force,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "min_force",
-        "number",
-        "Smallest total mesh force (N).",
-        |r: &mut OnedRun| r.results.min_force,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "contact_loss_share",
-        "number",
-        "Share of time without contact (0–1).",
-        |r: &mut OnedRun| r.results.contact_loss_share,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "back_contact_share",
-        "number",
-        "Share of time in back-flank contact (0–1).",
-        |r: &mut OnedRun| r.results.back_contact_share,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "natural_frequency",
-        "number",
-        "Mesh natural frequency at the initial torque (Hz).",
-        |r: &mut OnedRun| r.results.natural_frequency,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "step",
-        "number",
-        "Time step (s).",
-        |r: &mut OnedRun| r.results.step,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "steps",
-        "int",
-        "Steps taken.",
-        |r: &mut OnedRun| r.results.steps as INT,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "interrupted",
-        "bool",
-        "True when Ctrl-C stopped the run (results partial).",
-        |r: &mut OnedRun| r.results.interrupted,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "diverged",
-        "bool",
-        "True when the run stopped because the state blew up (results partial).",
-        |r: &mut OnedRun| r.results.divergence.is_some(),
-    );
-    def(engine, "envelope", &["r: &mut oned_results", "name: string", "series"],
-        "Per-mesh-cycle envelope against pinion speed (rad/s): force_max, force_min, force_rms (N), dte_max, dte_min, dte_rms (m).",
-        |r: &mut OnedRun, name: &str| envelope_series(&r.results, name));
-    def(engine, "plot", &["r: &mut oned_results", "what: string", "plot"],
-        "Plot a recorded quantity over time (e.g. \"mesh_force\"), or \"envelope\": mesh-force max/min/RMS per mesh cycle against pinion speed (rpm).",
-        |r: &mut OnedRun, what: &str| -> RResult<super::api_plot::Plot> {
-            if what == "envelope" {
-                let curves: Vec<Series> = ["force_max", "force_rms", "force_min"]
-                    .iter().map(|n| envelope_series(&r.results, n).map(|s| over_rpm(&s))).collect::<RResult<_>>()?;
-                let mut p = crate::plot::LinePlot::from_series(&curves);
-                p.title = "1D mesh force per mesh cycle".into();
-                p.y_label = "mesh force (N)".into();
-                return Ok(super::api_plot::Plot(p));
-            }
-            let Some(q) = Quantity::from_name(what) else {
-                return fail(format!("plot: \"{what}\" is unknown; use mesh_force, elastic_force, dte, dte_velocity, deflection, speed, phase, contact or envelope"));
-            };
-            Ok(super::api_plot::Plot(crate::plot::LinePlot::from_series(&[r.series(q)?])))
-        });
-    let c = Arc::clone(ctx);
-    def(engine, "to_csv", &["r: &mut oned_results", "path: string", "string"],
-        "Write the recorded series as CSV (time and one column per quantity); returns the path written.",
-        move |r: &mut OnedRun, path: &str| super::api_plot::save_bytes(&c, path, r.results.to_csv().as_bytes()));
-    let c = Arc::clone(ctx);
-    def(engine, "to_json", &["r: &mut oned_results", "path: string", "string"],
-        "Write the run (summaries, warnings, envelopes and recorded series) as JSON; returns the path written.",
-        move |r: &mut OnedRun, path: &str| -> RResult<String> {
-            let text = serde_json::to_string(&*r.results).map_err(engine_err)?;
-            super::api_plot::save_bytes(&c, path, text.as_bytes())
-        });
-
-    for (name, doc) in [
-        ("force_max", "Largest total mesh force per speed (N)."),
-        ("force_min", "Smallest total mesh force per speed (N)."),
-        ("force_rms", "RMS of the total mesh force per speed (N)."),
-        ("dte_max", "Largest DTE per speed (m)."),
-        ("dte_min", "Smallest DTE per speed (m)."),
-        ("dte_rms", "RMS DTE per speed (m)."),
-    ] {
-        getter(
-            engine,
-            "steady_results",
-            name,
-            "series",
-            doc,
-            move |s: &mut Steady| steady_series(&s.0, name),
-        );
-    }
-    getter(
-        engine,
-        "steady_results",
-        "dynamic_factor",
-        "series",
-        "Dynamic factor per speed (–) over speed (rad/s).",
-        |s: &mut Steady| -> RResult<Series> {
-            Series::new(
-                "dynamic factor",
-                "",
-                "speed",
-                "rad/s",
-                s.0.speed.clone(),
-                s.0.dynamic_factor.clone(),
-            )
-            .map_err(engine_err)
-        },
-    );
-    getter(
-        engine,
-        "steady_results",
-        "contact_loss_share",
-        "series",
-        "Share of the measured window without contact (0–1) over speed (rad/s).",
-        |s: &mut Steady| -> RResult<Series> {
-            Series::new(
-                "contact loss share",
-                "",
-                "speed",
-                "rad/s",
-                s.0.speed.clone(),
-                s.0.contact_loss_share.clone(),
-            )
-            .map_err(engine_err)
-        },
-    );
-    def(engine, "plot", &["s: &mut steady_results", "plot"],
-        "Plot the steady-state mesh-force max and min against pinion speed (rpm), in the order the speeds were run.",
-        |s: &mut Steady| {
-            let curves: Vec<Series> = ["force_max", "force_min"].iter().filter_map(|n| steady_series(&s.0, n).ok()).map(|x| over_rpm(&x)).collect();
-            let mut p = crate::plot::LinePlot::from_series(&curves);
-            p.title = "steady-state mesh force".into();
-            p.y_label = "mesh force (N)".into();
-            super::api_plot::Plot(p)
-        });
-
+    super::api_oned_results::register(engine, ctx);
     engine.register_fn("to_string", |m: &mut OnedModel| model_summary(m));
     engine.register_fn("to_debug", |m: &mut OnedModel| model_summary(m));
-    engine.register_fn("to_string", |r: &mut OnedRun| run_summary(r));
-    engine.register_fn("to_debug", |r: &mut OnedRun| run_summary(r));
-    engine.register_fn("to_string", |s: &mut Steady| {
-        format!(
-            "steady-state points: {} speeds, static force {} N",
-            s.0.speed.len(),
-            fmt_num(s.0.static_force)
-        )
-    });
 }
 
 /// Run the 1D model through `sweep` with script options `opts` (warnings at the calling line).
@@ -650,33 +282,8 @@ pub fn run(
     opts: &Map,
 ) -> RResult<OnedRun> {
     let params = params_of(opts)?;
-    let r = oned::simulate(m, sweep, &params).map_err(engine_err)?;
-    for w in &r.warnings {
-        warn_call(ctx, nc, w);
-    }
-    if r.interrupted {
-        warn_call(
-            ctx,
-            nc,
-            &format!(
-                "interrupted by Ctrl-C after {} of {} steps; the results are partial",
-                r.steps, r.planned_steps
-            ),
-        );
-    }
-    if let Some(d) = &r.divergence {
-        warn_call(
-            ctx,
-            nc,
-            &format!(
-                "the run diverged at t = {} s ({} rpm): {} = {}; the results stop there",
-                fmt_num(d.time),
-                fmt_num(d.speed / RPM),
-                d.quantity,
-                fmt_num(d.value)
-            ),
-        );
-    }
+    let r = oned::simulate(m, sweep, &params, &run_control::control()).map_err(engine_err)?;
+    super::api_oned_results::warn_run(ctx, nc, &r.run);
     let time = Arc::new(r.time());
     Ok(OnedRun {
         results: Arc::new(r),

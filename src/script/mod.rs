@@ -8,6 +8,7 @@ pub mod args;
 pub mod docs;
 pub mod errors;
 pub mod prelude;
+pub mod run_control;
 pub mod stdlib;
 
 mod api_box;
@@ -19,6 +20,7 @@ mod api_examples;
 mod api_gear;
 mod api_io;
 mod api_oned;
+mod api_oned_results;
 mod api_order;
 mod api_plot;
 mod api_report;
@@ -190,7 +192,7 @@ pub fn engine(ctx: &Ctx) -> Engine {
     let mut engine = Engine::new();
     engine.set_max_expr_depths(256, 256);
     engine.on_progress(|_| {
-        crate::control::interrupted().then(|| Dynamic::from("interrupted by Ctrl-C"))
+        run_control::interrupted().then(|| Dynamic::from("interrupted by Ctrl-C"))
     });
     prelude::install(&mut engine, ctx);
     engine.set_module_resolver(stdlib::Resolver::new(Arc::clone(ctx)));
@@ -230,7 +232,7 @@ pub fn run_ast(
     scope: &mut Scope,
     ast: &AST,
 ) -> Result<Dynamic, String> {
-    crate::control::clear_interrupt();
+    run_control::clear_interrupt();
     if let Ok(mut slot) = ctx.ast.lock() {
         *slot = Some(Arc::new(ast.clone()));
     }
