@@ -111,20 +111,13 @@ fn register_box_campbell(engine: &mut Engine) {
             };
             let c = crate::solve::campbell::campbell(&sys, &modal, &params).map_err(|e| b.located(&e.to_string()))?;
             // One rendering and crossing path for every Campbell diagram: hand the data to `campbell(#{…})`.
-            let labels: Vec<String> = modal.modes.iter().filter(|md| !md.rigid).map(|md| {
-                // "shaft `output` torsion (99 %)" → "output torsion": short enough for a legend.
-                let short = md.label.split(" (").next().unwrap_or("").replace("shaft ", "").replace('`', "");
-                format!("{} Hz {short}", fmt_num(md.frequency))
-            }).collect();
+            let labels = c.legend_labels(&modal, fmt_num);
             let mut map = Map::new();
             let arr = |v: &[f64]| -> Dynamic { Dynamic::from_array(v.iter().map(|x| Dynamic::from_float(*x)).collect()) };
             map.insert("speeds".into(), arr(&c.speeds));
             map.insert("frequencies".into(), Dynamic::from_array(c.frequencies.iter().map(|f| arr(f)).collect()));
             map.insert("labels".into(), Dynamic::from_array(labels.into_iter().take(c.frequencies.len()).map(Dynamic::from).collect()));
-            let mut orders: Vec<f64> = c.lines.iter().map(|l| l.order.abs()).filter(|k| *k > 0.0).collect();
-            orders.sort_by(|a, b| a.total_cmp(b));
-            orders.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * b.abs());
-            map.insert("orders".into(), arr(&orders));
+            map.insert("orders".into(), arr(&c.distinct_orders()));
             for k in ["f_max", "title", "width", "height"] {
                 if let Some(v) = o.get(k) {
                     map.insert(k.into(), v.clone());

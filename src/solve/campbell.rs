@@ -81,6 +81,44 @@ pub struct CampbellResults {
     pub gyroscopic: bool,
 }
 
+impl CampbellResults {
+    /// The distinct positive orders of the order lines, ascending (–); orders within 1e-9
+    /// relative of each other count once.
+    pub fn distinct_orders(&self) -> Vec<f64> {
+        let mut orders: Vec<f64> = self
+            .lines
+            .iter()
+            .map(|l| l.order.abs())
+            .filter(|k| *k > 0.0)
+            .collect();
+        orders.sort_by(|a, b| a.total_cmp(b));
+        orders.dedup_by(|a, b| (*a - *b).abs() < 1e-9 * b.abs());
+        orders
+    }
+
+    /// One legend label per branch: "<f> Hz <mode>" with the mode label shortened
+    /// ("shaft `output` torsion (99 %)" → "output torsion") and the frequency (Hz) written by
+    /// `fmt`.
+    pub fn legend_labels(&self, modal: &ModalResults, fmt: impl Fn(f64) -> String) -> Vec<String> {
+        modal
+            .modes
+            .iter()
+            .filter(|m| !m.rigid)
+            .take(self.frequencies.len())
+            .map(|m| {
+                let short = m
+                    .label
+                    .split(" (")
+                    .next()
+                    .unwrap_or("")
+                    .replace("shaft ", "")
+                    .replace('`', "");
+                format!("{} Hz {short}", fmt(m.frequency))
+            })
+            .collect()
+    }
+}
+
 /// Speed of every shaft relative to `reference` (–), signed; `None` if not linked by meshes.
 pub fn shaft_speed_ratios(sys: &System, reference: usize) -> Vec<Option<f64>> {
     let mut r: Vec<Option<f64>> = vec![None; sys.shafts.len()];
@@ -273,7 +311,7 @@ pub fn crossing_speeds(speeds: &[f64], f: &[f64], order: f64) -> Vec<f64> {
 
 #[cfg(test)]
 mod tests {
-    use super::crossing_speeds;
+    use super::{crossing_speeds, CampbellResults, OrderLine};
     use std::f64::consts::PI;
 
     #[test]
@@ -298,5 +336,24 @@ mod tests {
         // a line that never reaches the mode gives none; a NaN frequency gives none
         assert!(crossing_speeds(&[0.0, 1.0], &[50.0; 2], 1.0).is_empty());
         assert!(crossing_speeds(&[0.0, 2.0 * w0], &[f64::NAN; 2], 1.0).is_empty());
+    }
+
+    #[test]
+    fn distinct_orders_drop_zero_sign_and_near_duplicates() {
+        let line = |order: f64| OrderLine {
+            name: String::new(),
+            order,
+        };
+        let c = CampbellResults {
+            speeds: vec![0.0, 1.0],
+            frequencies: vec![],
+            lines: [28.0, 28.0 * (1.0 + 1e-12), 0.0, -56.0, 1.0]
+                .into_iter()
+                .map(line)
+                .collect(),
+            crossings: vec![],
+            gyroscopic: false,
+        };
+        assert_eq!(c.distinct_orders(), vec![1.0, 28.0, 56.0]);
     }
 }
