@@ -65,6 +65,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         meshes: vec![law],
         probes: gearbox.default_probes(&system),
         reduction: Reduction::Modes(40),
+        // the paper's step: 32 per mesh period at 15000 rpm, i.e. 160 at this run's 3000 rpm
+        steps_per_mesh: 32.0 * 15000.0 / 3000.0,
         ..DynamicsParams::default()
     };
     let sweep = SpeedProfile::Runup {
@@ -86,10 +88,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let control = Control::none()
         .with_stop(stop.clone())
         .with_progress_fn(move |_what, done, total| {
-            // report every 25 %
+            // report each quarter of the run once it is passed
             let quarter = 4 * done / total.max(1);
             if quarter > last.swap(quarter, std::sync::atomic::Ordering::Relaxed) {
-                eprintln!("  run-up {}%", 25 * quarter);
+                eprintln!("  run-up {} % done", 25 * quarter);
             }
         });
     let t0 = Instant::now();
