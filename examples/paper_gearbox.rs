@@ -85,15 +85,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         })
     };
     let last = std::sync::atomic::AtomicU64::new(0);
-    let control = Control::none()
-        .with_stop(stop.clone())
-        .with_progress_fn(move |_what, done, total| {
-            // report each quarter of the run once it is passed
-            let quarter = 4 * done / total.max(1);
-            if quarter > last.swap(quarter, std::sync::atomic::Ordering::Relaxed) {
-                eprintln!("  run-up {} % done", 25 * quarter);
-            }
-        });
+    let control =
+        Control::none()
+            .with_stop(stop.clone())
+            .with_progress_fn(move |_what, done, total| {
+                // report each quarter of the run once it is passed
+                let quarter = 4 * done / total.max(1);
+                if quarter > last.swap(quarter, std::sync::atomic::Ordering::Relaxed) {
+                    eprintln!("  run-up {} % done", 25 * quarter);
+                }
+            });
     let t0 = Instant::now();
     let run = dynamics::simulate(&system, &sweep, &params, &control);
     let _ = done_tx.send(());
@@ -124,7 +125,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let v = &run.probes[i].values;
         let (lo, hi) = v
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(*x), b.max(*x))
+            });
         println!(
             "{}: {:.3} … {:.3} N·m over the run",
             run.probes[i].name, lo, hi

@@ -23,7 +23,9 @@
 use crate::geometry::{Gear, GearSpec, GeometryError, Pair, PairSpec, Rack};
 use crate::material::Material;
 use crate::model::{BearingSpec, BrakeSpec, BuildError, ConnectOptions, Gearbox, ShaftSpec};
-use crate::sweep::SpeedProfile;
+use crate::solve::oned::{Damping, Excitation, MeshStiffness, OnedModel};
+use crate::stiffness::{SteOptions, StiffnessError};
+use crate::sweep::{SpeedProfile, TorqueProfile};
 use crate::units::{DEG, MM, RPM};
 
 /// The paper's sweep: the input shaft from 1000 to 15000 rpm in 10 s.
@@ -148,6 +150,35 @@ pub fn paper() -> Result<Gearbox, BuildError> {
     paper_gearbox(&pair, &PaperOptions::default())
 }
 
+/// The paper's 1D model of `pair` (its eq. 3) at the constant pinion torque `torque` (N·m):
+/// I1 = I2 = [`PAPER_ROTOR_INERTIA`], the pair's base radii and backlash, the mesh stiffness
+/// k(φ) of the loaded tooth contact analysis at `torque` (64 positions per mesh period) as a
+/// parametric excitation, its STE kept for an STE excitation, mesh damping ζ = 0.05.
+pub fn paper_oned(pair: &Pair, torque: f64) -> Result<OnedModel, StiffnessError> {
+    let ste = crate::stiffness::ste(
+        pair,
+        &SteOptions {
+            torque,
+            ..Default::default()
+        },
+    )?;
+    let table = ste.to_table()?;
+    Ok(OnedModel {
+        inertia1: PAPER_ROTOR_INERTIA,
+        inertia2: PAPER_ROTOR_INERTIA,
+        base_radius1: pair.pinion.base_radius,
+        base_radius2: pair.wheel.base_radius,
+        teeth1: pair.pinion.teeth,
+        stiffness: MeshStiffness::Table(table.k),
+        back_stiffness: None,
+        excitation: Excitation::Parametric,
+        ste: Some(table.ste),
+        damping: Damping::Ratio(0.05),
+        backlash: pair.backlash,
+        torque: TorqueProfile::Constant(torque),
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -174,6 +205,29 @@ mod tests {
             "{}",
             st.meshes[0].force
         );
+    }
+
+    #[test]
+    fn the_1d_model_has_the_paper_inertias_and_the_ltca_mean_stiffness() {
+        // m_eq = 1/(r_b1²/I1 + r_b2²/I2) with the paper's I1 = I2 (its eq. 2), and the model's
+        // mean stiffness is the LTCA mean at the same torque (same numbers, 1e-12).
+        let pair = paper_pair(50e-6).unwrap();
+        let m = paper_oned(&pair, 100.0).unwrap();
+        let (r1, r2) = (pair.pinion.base_radius, pair.wheel.base_radius);
+        let meq = 1.0 / (r1 * r1 / PAPER_ROTOR_INERTIA + r2 * r2 / PAPER_ROTOR_INERTIA);
+        assert!((m.equivalent_mass() - meq).abs() < 1e-12 * meq);
+        let k = crate::stiffness::ste(
+            &pair,
+            &SteOptions {
+                torque: 100.0,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+        .k_mean();
+        assert!((m.mean_stiffness() - k).abs() < 1e-9 * k);
+        assert_eq!(m.backlash, 50e-6);
+        m.validate().unwrap();
     }
 
     #[test]

@@ -1,16 +1,22 @@
-//! Example models (the paper's gearbox, a two-stage train) and the benchmark cases of this stage.
+//! The benchmark cases of this stage, and (in test builds only) numbers-only test fixtures.
 //!
-//! The paper (reference/) gives the gear pair and 20-mm solid shafts with the gear 40 mm from
-//! the nearest bearing, but not the span, bearing stiffness or mesh stiffness. The choices here:
-//! 120-mm shafts with bearings at both ends (radial 1e9 N/m, the start bearing also axial
-//! 1e8 N/m), gears at 40 mm, a transverse mean mesh stiffness 5e8 N/m (about
-//! c_γ·b = 19 N/(mm·µm) × 26 mm), gear blanks as solid steel disks of pitch diameter on a
-//! 20-mm bore, input torque 100 N·m at the input shaft's start, rigid brake at the output's end.
+//! The benchmark builds the crate's one paper gearbox, `crate::examples::paper_gearbox`.
+//!
+//! The fixtures are `GearboxSpec`s written as plain numbers, so the FE and dynamics unit tests
+//! do not depend on the geometry and contact stages they are not about: two 120-mm shafts of
+//! 20 mm on end bearings (radial 1e9 N/m, the start bearing also axial 1e8 N/m), gears at
+//! 40 mm with the paper pair's base radii and angles, a round transverse mean mesh stiffness
+//! 5e8 N/m, gear blanks as steel disks of pitch diameter on a 20-mm bore, 100 N·m at the
+//! input's start, a rigid brake at the output's end; and a two-stage train of the same pair.
+//! They are not the paper's gearbox (that one has 5e8 N/m bearings and the LTCA stiffness).
 
 use crate::bench::Case;
+#[cfg(test)]
 use crate::material::Material;
+#[cfg(test)]
 use crate::model::*;
 
+#[cfg(test)]
 /// Gear blank as a steel disk: (mass kg, polar kg·m², diametral kg·m²) of outer radius `r`,
 /// bore radius `rb`, width `b` (m).
 pub fn disk_blank(r: f64, rb: f64, b: f64, rho: f64) -> (f64, f64, f64) {
@@ -20,9 +26,15 @@ pub fn disk_blank(r: f64, rb: f64, b: f64, rho: f64) -> (f64, f64, f64) {
     (m, ip, id)
 }
 
-/// The paper's helical pair as mesh numbers: z 28/53, m_n 3.175 mm, α_n 20°, β 20°, x = 0.
+#[cfg(test)]
+/// The paper's helical pair as fixture mesh numbers: z 28/53, m_n 3.175 mm, α_n 20°, β 20°, x = 0.
 /// Returns (mesh spec, pitch radius 1, pitch radius 2) for a given ψ (rad) and gear names.
-pub fn paper_mesh(name: &str, gear1: &str, gear2: &str, psi: f64) -> (MeshCouplingSpec, f64, f64) {
+pub fn fixture_mesh(
+    name: &str,
+    gear1: &str,
+    gear2: &str,
+    psi: f64,
+) -> (MeshCouplingSpec, f64, f64) {
     let (z1, z2, mn) = (28.0, 53.0, 3.175e-3);
     let (an, beta) = (20f64.to_radians(), 20f64.to_radians());
     let at = (an.tan() / beta.cos()).atan();
@@ -51,6 +63,7 @@ pub fn paper_mesh(name: &str, gear1: &str, gear2: &str, psi: f64) -> (MeshCoupli
     (spec, r1, r2)
 }
 
+#[cfg(test)]
 fn gear(name: &str, shaft: &str, pos: f64, r: f64) -> GearMount {
     let (m, ip, id) = disk_blank(r, 0.010, 0.026, 7850.0);
     GearMount {
@@ -64,6 +77,7 @@ fn gear(name: &str, shaft: &str, pos: f64, r: f64) -> GearMount {
     }
 }
 
+#[cfg(test)]
 fn bearings_for(shaft: &str, len: f64) -> Vec<BearingSpec> {
     let mut a = BearingSpec::radial(&format!("{shaft}-A"), shaft, 0.0, 1e9);
     a.axial = 1e8;
@@ -73,10 +87,11 @@ fn bearings_for(shaft: &str, len: f64) -> Vec<BearingSpec> {
     ]
 }
 
-/// The paper's two-shaft helical gearbox meshed to `element_length` (m).
-pub fn paper_gearbox(element_length: f64) -> GearboxSpec {
+#[cfg(test)]
+/// The two-shaft helical fixture (module doc) meshed to `element_length` (m).
+pub fn fixture_gearbox(element_length: f64) -> GearboxSpec {
     let steel = Material::steel();
-    let (mesh, r1, r2) = paper_mesh("pair", "pinion", "wheel", 0.0);
+    let (mesh, r1, r2) = fixture_mesh("pair", "pinion", "wheel", 0.0);
     let mut bearings = bearings_for("input", 0.12);
     bearings.extend(bearings_for("output", 0.12));
     GearboxSpec {
@@ -105,12 +120,13 @@ pub fn paper_gearbox(element_length: f64) -> GearboxSpec {
     }
 }
 
-/// A two-stage train: input → intermediate (ψ = 0) → output (ψ = 60°), the paper's pair twice,
+#[cfg(test)]
+/// A two-stage fixture: input → intermediate (ψ = 0) → output (ψ = 60°), the paper's pair twice,
 /// shafts 120/200/120 mm meshed to `element_length` (m).
-pub fn two_stage_gearbox(element_length: f64) -> GearboxSpec {
+pub fn fixture_two_stage(element_length: f64) -> GearboxSpec {
     let steel = Material::steel();
-    let (m1, r1, r2) = paper_mesh("stage1", "p1", "w1", 0.0);
-    let (mut m2, _, _) = paper_mesh("stage2", "p2", "w2", 60f64.to_radians());
+    let (m1, r1, r2) = fixture_mesh("stage1", "p1", "w1", 0.0);
+    let (mut m2, _, _) = fixture_mesh("stage2", "p2", "w2", 60f64.to_radians());
     // the middle shaft turns about −z, so its pinion drives about −z
     m2.driving = -1.0;
     let mut bearings = bearings_for("input", 0.12);
@@ -165,10 +181,22 @@ pub fn two_stage_gearbox(element_length: f64) -> GearboxSpec {
 pub fn bench_cases() -> Vec<Case> {
     vec![Case {
         name: "fe-modes-1000dof",
-        what: "assemble the paper gearbox at 1.5-mm elements (984 DOF) and compute 20 modes",
+        what: "assemble the paper gearbox (crate::examples) at 1.5-mm elements (984 DOF) and compute 20 modes",
         target: Some(0.5),
         run: Box::new(|| {
-            let spec = paper_gearbox(1.5e-3);
+            let built = crate::examples::paper_pair(0.0)
+                .map_err(|e| e.to_string())
+                .and_then(|pair| {
+                    let o = crate::examples::PaperOptions {
+                        element_length: 1.5e-3,
+                        ..Default::default()
+                    };
+                    crate::examples::paper_gearbox(&pair, &o).map_err(|e| e.to_string())
+                });
+            let spec = match built.and_then(|b| b.resolved_spec().map_err(|e| e.to_string())) {
+                Ok(s) => s,
+                Err(e) => return format!("failed: {e}"),
+            };
             match super::assemble(&spec).and_then(|s| {
                 let m =
                     crate::solve::modal::modes(&s, &crate::solve::modal::ModalParams::lowest(20))?;

@@ -49,11 +49,11 @@ fn sorted_freqs(spec: &GearboxSpec, n: usize) -> Vec<f64> {
 
 #[test]
 fn two_stage_train_assembles_and_converges() {
-    let spec = two_stage_gearbox(0.02);
+    let spec = fixture_two_stage(0.02);
     let sys = assemble(&spec).unwrap();
     assert_eq!(sys.meshes.len(), 2);
     // ψ = 60° of stage 2 places the output at a from the middle shaft in that direction
-    let (_, r1, r2) = paper_mesh("x", "a", "b", 0.0);
+    let (_, r1, r2) = fixture_mesh("x", "a", "b", 0.0);
     let (pm, po) = (sys.shafts[1].placement, sys.shafts[2].placement);
     let a = r1 + r2;
     assert!(
@@ -86,7 +86,7 @@ fn two_stage_train_assembles_and_converges() {
     // the asymptotic ratio 1/4 of THEORY.md §C-1), so demand at least 0.6
     let f: Vec<Vec<f64>> = [0.04, 0.02, 0.01]
         .iter()
-        .map(|&h| sorted_freqs(&two_stage_gearbox(h), 10))
+        .map(|&h| sorted_freqs(&fixture_two_stage(h), 10))
         .collect();
     for j in 0..10 {
         let d1 = (f[0][j] - f[1][j]).abs();
@@ -136,7 +136,7 @@ fn krylov_agrees_with_dense() {
             b.frequency
         );
     }
-    let sys = assemble(&paper_gearbox(0.004)).unwrap();
+    let sys = assemble(&fixture_gearbox(0.004)).unwrap();
     let d = modes(
         &sys,
         &ModalParams {
@@ -179,7 +179,7 @@ fn krylov_agrees_with_dense() {
 
 #[test]
 fn campbell_crossings_lie_on_order_lines() {
-    let sys = assemble(&paper_gearbox(0.01)).unwrap();
+    let sys = assemble(&fixture_gearbox(0.01)).unwrap();
     let md = modes(&sys, &ModalParams::lowest(8)).unwrap();
     let rpm = 2.0 * std::f64::consts::PI / 60.0;
     let p = CampbellParams {
@@ -193,7 +193,7 @@ fn campbell_crossings_lie_on_order_lines() {
     };
     let c = campbell(&sys, &md, &p).unwrap();
     assert_eq!(c.lines[0].order, 28.0);
-    let (_, r1, r2) = paper_mesh("x", "a", "b", 0.0);
+    let (_, r1, r2) = fixture_mesh("x", "a", "b", 0.0);
     let out = c
         .lines
         .iter()
@@ -315,7 +315,7 @@ fn gyroscopic_disk_whirl_matches_euler_equations() {
 
 #[test]
 fn rayleigh_and_modal_damping() {
-    let mut spec = paper_gearbox(0.01);
+    let mut spec = fixture_gearbox(0.01);
     let (alpha, beta) = (3.0, 2e-6);
     spec.damping = DampingSpec::Rayleigh { alpha, beta };
     spec.bearings[0].radial_damping = 50.0;

@@ -25,7 +25,7 @@ pub(super) fn shaft_polar_inertia() -> f64 {
 
 #[test]
 fn assembled_matrices_are_symmetric_and_json_round_trips() {
-    let spec = paper_gearbox(0.01);
+    let spec = fixture_gearbox(0.01);
     let text = spec.to_json().unwrap();
     assert_eq!(GearboxSpec::from_json(&text).unwrap(), spec);
     let sys = assemble(&spec).unwrap();
@@ -43,7 +43,7 @@ fn assembled_matrices_are_symmetric_and_json_round_trips() {
         assert!(worst <= 1e-15 * big, "asymmetry {worst} of {big}");
     }
     // the gears sit on nodes at 40 mm; placement puts the output at the centre distance
-    let (mesh, r1, r2) = paper_mesh("pair", "pinion", "wheel", 0.0);
+    let (mesh, r1, r2) = fixture_mesh("pair", "pinion", "wheel", 0.0);
     assert!((sys.shafts[1].placement.x - (r1 + r2)).abs() < 1e-15);
     assert!((sys.nodes[sys.gears[0].node].position - 0.04).abs() < 1e-15);
     assert!((mesh.center_distance - (r1 + r2)).abs() < 1e-15);
@@ -114,7 +114,7 @@ fn free_shaft_has_six_rigid_modes_and_is_refused_by_name() {
 
 #[test]
 fn unconstrained_messages_name_the_free_motion() {
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     spec.brakes.clear();
     let err = assemble(&spec).unwrap_err().to_string();
     assert!(
@@ -122,7 +122,7 @@ fn unconstrained_messages_name_the_free_motion() {
         "{err}"
     );
     assert!(err.contains("add a brake or a load inertia"), "{err}");
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     spec.meshes[0].base_helix_angle = 0.0;
     spec.bearings[2].axial = 0.0;
     let err = assemble(&spec).unwrap_err().to_string();
@@ -131,23 +131,23 @@ fn unconstrained_messages_name_the_free_motion() {
         "{err}"
     );
     // a gear outside its shaft, a negative stiffness, a placement conflict
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     spec.gears[1].position = 0.2;
     let err = assemble(&spec).unwrap_err().to_string();
     assert!(
         err.contains("gear `wheel` on shaft `output`: position = 0.2 m is outside 0–0.12 m"),
         "{err}"
     );
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     spec.meshes[0].mesh_stiffness = -1.0;
     let err = assemble(&spec).unwrap_err().to_string();
     assert!(
         err.contains("mesh `pair`: mesh stiffness = -1 N/m must be positive"),
         "{err}"
     );
-    let mut spec = two_stage_gearbox(0.02);
+    let mut spec = fixture_two_stage(0.02);
     // close the loop input–output with a third mesh that cannot fit
-    let (mut m3, r1, _) = paper_mesh("loop", "p3", "w2", 0.0);
+    let (mut m3, r1, _) = fixture_mesh("loop", "p3", "w2", 0.0);
     m3.gear1 = "p3".into();
     spec.gears.push(GearMount {
         gear: "p3".into(),
@@ -158,21 +158,21 @@ fn unconstrained_messages_name_the_free_motion() {
     let _ = r1;
     let err = assemble(&spec).unwrap_err().to_string();
     assert!(err.contains("mesh `loop` places shaft `output`"), "{err}");
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     spec.shafts[0].sections[0].inner_diameter = 0.02;
     let err = assemble(&spec).unwrap_err().to_string();
     assert!(
         err.contains("shaft `input` section 1: inner diameter = 0.02 m is outside 0–0.02 m"),
         "{err}"
     );
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     spec.shafts[1].sections[0].length = 0.0;
     let err = assemble(&spec).unwrap_err().to_string();
     assert!(
         err.contains("shaft `output` section 1: length = 0 m must be positive"),
         "{err}"
     );
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     spec.bearings[3].position = -0.01;
     let err = assemble(&spec).unwrap_err().to_string();
     assert!(
@@ -181,11 +181,11 @@ fn unconstrained_messages_name_the_free_motion() {
         ),
         "{err}"
     );
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     spec.meshes[0].center_distance *= 1.01;
     let err = assemble(&spec).unwrap_err().to_string();
     assert!(err.contains("mesh `pair`: centre distance"), "{err}");
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     let mut twice = spec.meshes[0].clone();
     twice.name = "again".into();
     spec.meshes.push(twice);
@@ -194,7 +194,7 @@ fn unconstrained_messages_name_the_free_motion() {
         err.contains("mesh `again`: gears `pinion` and `wheel` are already meshed by mesh `pair`"),
         "{err}"
     );
-    let mut spec = paper_gearbox(0.02);
+    let mut spec = fixture_gearbox(0.02);
     spec.meshes.clear();
     let err = assemble(&spec).unwrap_err().to_string();
     assert!(
@@ -206,9 +206,9 @@ fn unconstrained_messages_name_the_free_motion() {
 /// Two shafts with rigid shafts and bearings, free to roll (load inertia at the wheel).
 /// Returns the spec and the total polar inertias (kg·m²) of the two rigid rotors.
 pub(super) fn rigid_pair(helix: f64) -> (GearboxSpec, f64, f64) {
-    let (mut mesh, _, _) = paper_mesh("pair", "pinion", "wheel", 0.7);
+    let (mut mesh, _, _) = fixture_mesh("pair", "pinion", "wheel", 0.7);
     mesh.base_helix_angle = helix;
-    let mut spec = paper_gearbox(0.04);
+    let mut spec = fixture_gearbox(0.04);
     for s in &mut spec.shafts {
         s.material = rigid_material();
     }
@@ -232,7 +232,7 @@ pub(super) fn rigid_pair(helix: f64) -> (GearboxSpec, f64, f64) {
 
 #[test]
 fn static_equilibrium_bearings_balance_mesh_force_and_torques_through_ratio() {
-    let spec = paper_gearbox(0.01);
+    let spec = fixture_gearbox(0.01);
     let sys = assemble(&spec).unwrap();
     let st = statics(&sys).unwrap();
     let m = &spec.meshes[0];
@@ -287,7 +287,7 @@ fn static_equilibrium_bearings_balance_mesh_force_and_torques_through_ratio() {
 #[test]
 fn static_misalignment_matches_beam_slope() {
     // spur pair, simply supported shafts (radial only, very stiff), gear at a = 40 mm of L = 120 mm
-    let mut spec = paper_gearbox(0.01);
+    let mut spec = fixture_gearbox(0.01);
     let mesh = &mut spec.meshes[0];
     mesh.base_helix_angle = 0.0;
     mesh.pressure_angle = 20f64.to_radians();

@@ -591,8 +591,14 @@ mod tests {
         let (p2, w2) = (gear("p2", 28, -20.0 * DEG), gear("w2", 53, 20.0 * DEG));
         let mut b = Gearbox::new();
         for (name, len) in [("input", 0.12), ("middle", 0.2), ("output", 0.12)] {
-            b.add_shaft(ShaftSpec::uniform(name, len, 0.025, Material::steel(), 0.01))
-                .unwrap();
+            b.add_shaft(ShaftSpec::uniform(
+                name,
+                len,
+                0.025,
+                Material::steel(),
+                0.01,
+            ))
+            .unwrap();
             let mut a = BearingSpec::radial(&format!("{name} A"), name, 0.0, 5e8);
             a.axial = 1e8;
             b.add_bearing(a);
@@ -635,7 +641,10 @@ mod tests {
         assert_eq!(b.torque_ratio_to("w2"), u1 * u2);
         let spec = b.resolved_spec().unwrap();
         // the second stage's pinion turns about −z: it drives about −z
-        assert_eq!((spec.meshes[0].driving, spec.meshes[1].driving), (1.0, -1.0));
+        assert_eq!(
+            (spec.meshes[0].driving, spec.meshes[1].driving),
+            (1.0, -1.0)
+        );
         // a given transverse stiffness goes along the normal as k_t / cos²β_b
         let cb = s2.base_helix_angle.cos();
         assert!((spec.meshes[1].mesh_stiffness - 4e8 / (cb * cb)).abs() < 1e-6);
@@ -670,14 +679,26 @@ mod tests {
     fn errors_name_the_item_and_where_it_was_added() {
         let (mut b, _, _) = two_stage();
         let e = b
-            .add_shaft(ShaftSpec::uniform("input", 0.1, 0.02, Material::steel(), 0.01))
+            .add_shaft(ShaftSpec::uniform(
+                "input",
+                0.1,
+                0.02,
+                Material::steel(),
+                0.01,
+            ))
             .unwrap_err();
         assert!(e.message.contains("a shaft named `input` is already there"));
         // a gearbox with no brake and no load can turn freely: the error names the shaft and
         // the origin recorded for it
         let mut free = Gearbox::new();
-        free.add_shaft(ShaftSpec::uniform("input", 0.1, 0.02, Material::steel(), 0.01))
-            .unwrap();
+        free.add_shaft(ShaftSpec::uniform(
+            "input",
+            0.1,
+            0.02,
+            Material::steel(),
+            0.01,
+        ))
+        .unwrap();
         free.set_origin("input", "study.rhai:3");
         let msg = free.assemble().unwrap_err().message;
         assert!(msg.contains("(`input` was added at study.rhai:3)"), "{msg}");

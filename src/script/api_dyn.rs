@@ -118,50 +118,6 @@ fn probe_of(v: &Dynamic, i: usize) -> RResult<Probe> {
     })
 }
 
-/// Default probes: each mesh's force, elastic force, deflection and DTE; θz of every gear; the
-/// torque in every shaft halfway between its gear and its torque input or brake (the paper's
-/// "dynamic torque").
-fn default_probes(b: &Gearbox, sys: &crate::fe::System) -> Vec<Probe> {
-    let mut p = dynamics::probes::default_probes(sys);
-    for g in &b.spec.gears {
-        p.push(Probe::Node {
-            shaft: g.shaft.clone(),
-            position: g.position,
-            dof: Dof::ThetaZ,
-            kind: MotionKind::Displacement,
-        });
-    }
-    for sh in &b.spec.shafts {
-        let gear = b
-            .spec
-            .gears
-            .iter()
-            .find(|g| g.shaft == sh.name)
-            .map(|g| g.position);
-        let end = b
-            .spec
-            .torques
-            .iter()
-            .find(|t| t.shaft == sh.name)
-            .map(|t| t.position)
-            .or_else(|| {
-                b.spec
-                    .brakes
-                    .iter()
-                    .find(|t| t.shaft == sh.name)
-                    .map(|t| t.position)
-            });
-        if let (Some(g), Some(e)) = (gear, end) {
-            p.push(Probe::Section {
-                shaft: sh.name.clone(),
-                position: 0.5 * (g + e),
-                component: SectionComponent::Torque,
-            });
-        }
-    }
-    p
-}
-
 fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<DynamicsParams> {
     let o = Opts::new(
         "simulate",
@@ -245,7 +201,7 @@ fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dynamic
             }
             list
         }
-        None => default_probes(b, sys),
+        None => b.default_probes(sys),
     };
     Ok(p)
 }

@@ -75,9 +75,10 @@ mod setup;
 mod skyline;
 mod space;
 
-pub use bench::{
-    bench_cases, paper_gearbox_spec, paper_gearbox_system, paper_params, paper_stiffness_table,
-    paper_sweep,
+pub use bench::bench_cases;
+#[cfg(test)]
+pub(crate) use fixtures::{
+    paper_gearbox_spec, paper_gearbox_system, paper_params, paper_stiffness_table,
 };
 pub use newmark::simulate;
 pub use probes::{Dof, MeshQuantity, MotionKind, Probe, SectionComponent};
@@ -318,6 +319,8 @@ impl MeshLaw {
     }
 }
 
+#[cfg(test)]
+mod fixtures;
 #[cfg(test)]
 mod tests;
 #[cfg(test)]

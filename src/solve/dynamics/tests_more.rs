@@ -425,7 +425,7 @@ fn woodbury_step_with_branch_change_equals_direct_dense_solve() {
 /// 1 % of each mesh's static force, as the single-mesh case.
 #[test]
 fn two_stage_helical_train_reduced_matches_full() {
-    let sys = sys_of(&crate::fe::examples::two_stage_gearbox(10.0 * MM));
+    let sys = sys_of(&crate::fe::examples::fixture_two_stage(10.0 * MM));
     let sweep = SpeedProfile::Runup {
         from: 5000.0 * RPM,
         to: 8000.0 * RPM,

@@ -1,54 +1,19 @@
-//! The paper's 1D run-up as a benchmark, and a plain RK4 reference integrator of the same
-//! equation (same step, same tables) that gives the benchmark figure a reference and the tests
-//! an independent integrator.
+//! The paper's 1D run-up as a benchmark (the crate's paper example, `crate::examples`), and a
+//! plain RK4 reference integrator of the same equation (same step, same tables) that gives the
+//! benchmark figure a reference and the tests an independent integrator.
 
 use super::newmark::{mesh_law, plan, static_deflection};
 use super::prepare::Mesh;
-use super::{
-    simulate, Damping, Excitation, MeshStiffness, OnedError, OnedModel, OnedParams, Record,
-};
+use super::{simulate, OnedError, OnedModel, OnedParams, Record};
 use crate::control::Control;
-use crate::sweep::{SpeedClock, SpeedProfile, TorqueProfile};
-use crate::table::PhaseTable;
+use crate::sweep::{SpeedClock, SpeedProfile};
 use std::f64::consts::PI;
 
-/// The paper's pair (z = 28/53, m_n = 3.175 mm, α_n = 20°, β = 20°): base radii `(r_b1, r_b2)` (m)
-/// from r_b = z·m_n/(2 cos β)·cos α_t with tan α_t = tan α_n / cos β.
-pub fn paper_base_radii() -> (f64, f64) {
-    use crate::units::{DEG, MM};
-    let (mn, an, beta) = (3.175 * MM, 20.0 * DEG, 20.0 * DEG);
-    let at = (an.tan() / beta.cos()).atan();
-    let rb = |z: f64| z * mn / (2.0 * beta.cos()) * at.cos();
-    (rb(28.0), rb(53.0))
-}
-
-/// The paper's 1D run-up model: I1 = I2 = 0.0115 kg·m², the paper's base radii, a smooth TVMS
-/// of mean 5e8 N/m with ±10 % harmonic content (64 phases), ζ = 0.05, 100 N·m, no backlash.
-pub fn paper_model() -> OnedModel {
-    let (r1, r2) = paper_base_radii();
-    let n = 64;
-    let row: Vec<f64> = (0..n)
-        .map(|i| {
-            let p = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
-            5e8 * (1.0 + 0.07 * p.cos() + 0.03 * (2.0 * p + 0.5).cos())
-        })
-        .collect();
-    OnedModel {
-        inertia1: 0.0115,
-        inertia2: 0.0115,
-        base_radius1: r1,
-        base_radius2: r2,
-        teeth1: 28,
-        stiffness: MeshStiffness::Table(
-            PhaseTable::new(vec![100.0], n, row).expect("a finite 64-sample row is a valid table"),
-        ),
-        back_stiffness: None,
-        excitation: Excitation::Parametric,
-        ste: None,
-        damping: Damping::Ratio(0.05),
-        backlash: 0.0,
-        torque: TorqueProfile::Constant(100.0),
-    }
+/// The 1D model of the crate's paper example (`crate::examples::paper_oned`: the LTCA mesh
+/// stiffness of the paper pair at 100 N·m, I1 = I2 = 0.0115 kg·m², ζ = 0.05, no backlash).
+fn paper_model() -> Result<OnedModel, String> {
+    let pair = crate::examples::paper_pair(0.0).map_err(|e| e.to_string())?;
+    crate::examples::paper_oned(&pair, 100.0).map_err(|e| e.to_string())
 }
 
 /// Benchmark cases: the paper's 1D run-up (Newmark, recording force and DTE, and recording
@@ -74,7 +39,9 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                     ..OnedParams::default()
                 };
                 let t0 = std::time::Instant::now();
-                match simulate(&paper_model(), &sweep(), &params, &Control::none()) {
+                match paper_model().and_then(|m| {
+                    simulate(&m, &sweep(), &params, &Control::none()).map_err(|e| e.to_string())
+                }) {
                     Ok(r) => {
                         let s = t0.elapsed().as_secs_f64();
                         format!(
@@ -101,7 +68,9 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                     ..OnedParams::default()
                 };
                 let t0 = std::time::Instant::now();
-                match simulate(&paper_model(), &sweep(), &params, &Control::none()) {
+                match paper_model().and_then(|m| {
+                    simulate(&m, &sweep(), &params, &Control::none()).map_err(|e| e.to_string())
+                }) {
                     Ok(r) => format!(
                         "{} steps, {:.1} M steps/s, max force {:.3} N",
                         r.run.steps,
@@ -118,7 +87,9 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             target: None,
             run: Box::new(move || {
                 let t0 = std::time::Instant::now();
-                match rk4_reference(&paper_model(), &sweep(), 32) {
+                match paper_model()
+                    .and_then(|m| rk4_reference(&m, &sweep(), 32).map_err(|e| e.to_string()))
+                {
                     Ok(r) => {
                         let s = t0.elapsed().as_secs_f64();
                         format!(

@@ -48,7 +48,9 @@ mod prepare;
 pub mod results;
 pub mod steady;
 
-pub use bench::{bench_cases, paper_base_radii, paper_model};
+pub use bench::bench_cases;
+#[cfg(test)]
+pub(crate) use fixtures::{paper_base_radii, paper_model};
 
 pub use newmark::{simulate, InitialState, OnedParams};
 pub use results::{Divergence, MeshEnvelopes, OnedResults, Quantity, Record, RunRecord};
@@ -343,5 +345,7 @@ impl OnedModel {
     }
 }
 
+#[cfg(test)]
+mod fixtures;
 #[cfg(test)]
 mod tests;
