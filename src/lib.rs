@@ -4,6 +4,10 @@
 //! `script -> model specs -> geometry / stiffness -> assembled system -> solver -> results -> plot / export`;
 //! each stage is one module. SI units everywhere inside the engine.
 //!
+//! Cargo feature `cli` (on by default) adds the Rhai scripting layer ([`script`]), the REPL
+//! ([`repl`]) and the `geardyn` binary; `default-features = false` builds the engine alone,
+//! without rhai, rustyline, clap or dirs. The engine never calls into `script` or `repl`.
+//!
 //! ```
 //! use geardyn::series::{linspace, Series};
 //! // The mesh frequency of a 28-tooth pinion over a 1000 → 15000 rpm run-up (Hz).
@@ -23,7 +27,9 @@ pub mod geometry;
 pub mod material;
 pub mod model;
 pub mod plot;
+#[cfg(feature = "cli")]
 pub mod repl;
+#[cfg(feature = "cli")]
 pub mod script;
 pub mod series;
 pub mod signal;

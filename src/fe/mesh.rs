@@ -14,6 +14,11 @@
 //! (n_z → −s sin β_b), so the separating (radial) component stays and the torsional entry of g
 //! becomes −r_b1 cos β_b: δ stays positive when the drive flanks are compressed. P = T1 + z_c e_z.
 //! Everything is then rotated by R_z(ψ) and translated to the pinion shaft's place.
+//!
+//! The vector algebra is nalgebra's (`Vector3`, `Rotation3`); the public fields stay plain
+//! `[f64; 3]` arrays (serde, and the solvers index them).
+
+use nalgebra::{Rotation2, Vector3};
 
 /// Geometry of one mesh in global coordinates.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -31,7 +36,8 @@ pub struct MeshGeometry {
 }
 
 impl MeshGeometry {
-    /// The 12 entries of g over [pinion node DOFs 0–5, wheel node DOFs 0–5] (–, m).
+    /// The 12 entries of g = [n; r1×n; −n; −(r2×n)] over [pinion node DOFs 0–5, wheel node
+    /// DOFs 0–5] (–, m).
     pub fn g(&self) -> [f64; 12] {
         let n = self.normal;
         let a = self.r1_cross_n;
@@ -42,23 +48,21 @@ impl MeshGeometry {
     }
 }
 
-/// Cross product a × b.
+/// Cross product a × b (units of a times units of b).
 pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
+    Vector3::from(a).cross(&Vector3::from(b)).into()
 }
 
-/// Dot product a · b.
+/// Dot product a · b (units of a times units of b).
 pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    Vector3::from(a).dot(&Vector3::from(b))
 }
 
-fn rot_z(psi: f64, v: [f64; 3]) -> [f64; 3] {
-    let (s, c) = psi.sin_cos();
-    [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]]
+/// R_z(ψ) v: the plane rotation `rot` of (x, y); z is left as it is (bit for bit, where a 3×3
+/// product would add 0·z terms and could flip the sign of a zero).
+fn rot_z(rot: &Rotation2<f64>, v: Vector3<f64>) -> Vector3<f64> {
+    let xy = rot * v.xy();
+    Vector3::new(xy.x, xy.y, v.z)
 }
 
 /// Inputs of [`mesh_geometry`], all SI.
@@ -96,36 +100,30 @@ pub fn mesh_geometry(l: &MeshLayout) -> MeshGeometry {
     let (sb, cb) = bb.sin_cos();
     let d = l.driving.signum();
     let a = (l.base_radius1 + l.base_radius2) / ca;
-    // local frame
-    let t = [sa, d * ca, 0.0];
-    let n_loc = [cb * t[0], cb * t[1], d * s * sb];
-    let p_loc = [
+    // local frame: transverse line of action t, normal n, contact point P = r1, wheel centre O2
+    let t = Vector3::new(sa, d * ca, 0.0);
+    let n_loc = Vector3::new(cb * t.x, cb * t.y, d * s * sb);
+    let r1_loc = Vector3::new(
         l.base_radius1 * ca,
         -d * l.base_radius1 * sa,
         l.contact_offset,
-    ];
-    let o2_loc = [a, 0.0, 0.0];
-    let r1_loc = p_loc;
-    let r2_loc = [p_loc[0] - o2_loc[0], p_loc[1] - o2_loc[1], p_loc[2]];
-    let psi = l.line_of_centers_angle;
-    let n = rot_z(psi, n_loc);
-    let r1 = rot_z(psi, r1_loc);
-    let r2 = rot_z(psi, r2_loc);
-    let p = [
-        l.pinion_center[0] + r1[0],
-        l.pinion_center[1] + r1[1],
-        l.pinion_center[2] + r1[2],
-    ];
+    );
+    let r2_loc = r1_loc - Vector3::new(a, 0.0, 0.0);
+    let rot = Rotation2::new(l.line_of_centers_angle);
+    let n = rot_z(&rot, n_loc);
+    let r1 = rot_z(&rot, r1_loc);
+    let r2 = rot_z(&rot, r2_loc);
+    let p = Vector3::from(l.pinion_center) + r1;
     // contact line: in the plane of action (t, e_z), perpendicular to n, unit z component
-    let tg = rot_z(psi, t);
-    let slope = -n[2] / cb.max(1e-300);
-    let line = [slope * tg[0], slope * tg[1], 1.0];
+    let tg = rot_z(&rot, t);
+    let slope = -n.z / cb.max(1e-300);
+    let line = Vector3::new(slope * tg.x, slope * tg.y, 1.0);
     MeshGeometry {
-        normal: n,
-        contact_point: p,
-        r1_cross_n: cross(r1, n),
-        r2_cross_n: cross(r2, n),
-        contact_line: line,
+        normal: n.into(),
+        contact_point: p.into(),
+        r1_cross_n: r1.cross(&n).into(),
+        r2_cross_n: r2.cross(&n).into(),
+        contact_line: line.into(),
     }
 }
 

@@ -278,15 +278,18 @@ impl System {
 
     /// The node of shaft `shaft` nearest to axial `position` (m).
     pub fn node_at(&self, shaft: usize, position: f64) -> usize {
-        let nodes = &self.shafts[shaft].nodes;
-        let mut best = nodes[0];
-        for &n in nodes {
-            if (self.nodes[n].position - position).abs()
-                < (self.nodes[best].position - position).abs()
-            {
-                best = n;
-            }
-        }
-        best
+        nearest_node(&self.nodes, &self.shafts[shaft].nodes, position)
     }
+}
+
+/// Of the nodes `candidates` (indices into `nodes`, not empty), the first one nearest to axial
+/// `position` (m).
+fn nearest_node(nodes: &[Node], candidates: &[usize], position: f64) -> usize {
+    let mut best = candidates[0];
+    for &n in candidates {
+        if (nodes[n].position - position).abs() < (nodes[best].position - position).abs() {
+            best = n;
+        }
+    }
+    best
 }

@@ -7,6 +7,7 @@
 //! conflict; a shaft no chain of meshes reaches is disconnected. Both are errors.
 
 use crate::model::{GearboxSpec, ModelError};
+use nalgebra::Vector3;
 
 /// Where a shaft sits: its axis passes through (x, y) and its start is at global z = z0.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -17,6 +18,13 @@ pub struct ShaftPlacement {
     pub y: f64,
     /// Global z of the shaft's start (m).
     pub z0: f64,
+}
+
+impl ShaftPlacement {
+    /// The shaft's start point (x, y, z0) (m, global).
+    pub fn origin(&self) -> Vector3<f64> {
+        Vector3::new(self.x, self.y, self.z0)
+    }
 }
 
 /// Place every shaft of a validated spec; errors on conflicts and disconnected shafts.
@@ -99,9 +107,7 @@ pub fn place_shafts(spec: &GearboxSpec) -> Result<Vec<ShaftPlacement>, ModelErro
         };
         let have = place[s2];
         let scale = a.max(1e-3);
-        let off =
-            ((want.x - have.x).powi(2) + (want.y - have.y).powi(2) + (want.z0 - have.z0).powi(2))
-                .sqrt();
+        let off = (want.origin() - have.origin()).norm();
         if off > 1e-9 * scale {
             return Err(ModelError::PlacementConflict {
                 mesh: m.name.clone(),
