@@ -26,7 +26,7 @@ pub fn element_gyroscopic(
     section: &timoshenko::Section,
     material: &crate::material::Material,
     l: f64,
-) -> [[f64; 12]; 12] {
+) -> timoshenko::Matrix12 {
     // R_xz from the rotary-inertia coefficients of THEORY.md §C
     let phi = timoshenko::shear_parameter(section, material, l);
     let fr = material.rho * section.second_moment() / ((1.0 + phi) * (1.0 + phi) * l);
@@ -41,11 +41,11 @@ pub fn element_gyroscopic(
         [-r1, -r2, r1, -r2],
         [r2, -r4, -r2, r3],
     ];
-    let mut g = [[0.0; 12]; 12];
+    let mut g = timoshenko::Matrix12::zeros();
     for i in 0..4 {
         for j in 0..4 {
-            g[YZ[i]][XZ[j]] = 2.0 * D[i] * r[i][j];
-            g[XZ[i]][YZ[j]] = -2.0 * r[i][j] * D[j];
+            g[(YZ[i], XZ[j])] = 2.0 * D[i] * r[i][j];
+            g[(XZ[i], YZ[j])] = -2.0 * r[i][j] * D[j];
         }
     }
     g

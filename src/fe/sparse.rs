@@ -3,6 +3,8 @@
 use faer::sparse::{SparseColMat, Triplet};
 use faer::Mat;
 
+use super::timoshenko::Matrix12;
+
 /// A (row, column, value) entry.
 pub type Entry = Triplet<usize, usize, f64>;
 
@@ -38,11 +40,11 @@ pub fn add_rank_one(t: &mut Vec<Entry>, g: &[(usize, f64)], k: f64) {
 }
 
 /// Append a 12×12 element matrix on two nodes (global DOFs 6·n1.., 6·n2..).
-pub fn add_element(t: &mut Vec<Entry>, nodes: [usize; 2], m: &[[f64; 12]; 12], scale: f64) {
+pub fn add_element(t: &mut Vec<Entry>, nodes: [usize; 2], m: &Matrix12, scale: f64) {
     for i in 0..12 {
         let gi = 6 * nodes[i / 6] + i % 6;
         for j in 0..12 {
-            let v = m[i][j];
+            let v = m[(i, j)];
             if v != 0.0 {
                 let gj = 6 * nodes[j / 6] + j % 6;
                 t.push(Triplet::new(gi, gj, scale * v));

@@ -110,7 +110,7 @@ fn tim2_cantilever_tip_deflection_is_exact_with_one_element() {
     let (l, p) = (0.5, 1000.0);
     let k = stiffness(&sec, &mat, l);
     // clamp node 1: solve the 6×6 node-2 block for a tip load in x
-    let kb = Mat::<f64>::from_fn(6, 6, |i, j| k[6 + i][6 + j]);
+    let kb = Mat::<f64>::from_fn(6, 6, |i, j| k[(6 + i, 6 + j)]);
     let mut f = Mat::<f64>::zeros(6, 1);
     f[(0, 0)] = p;
     let u = faer::linalg::solvers::DenseSolveCore::inverse(&kb.partial_piv_lu()) * &f;
@@ -135,8 +135,10 @@ fn tim2_cantilever_tip_deflection_is_exact_with_one_element() {
     assert!((shear_parameter(&sec, &mat, l) / phi - 1.0).abs() < 1e-14);
     assert!((phi - 0.022000).abs() < 5e-7);
     // axial and torsion entries
-    assert!((k[2][2] - mat.e * sec.area() / l).abs() < 1e-6 * k[2][2]);
-    assert!((k[5][5] - mat.shear_modulus() * 2.0 * sec.second_moment() / l).abs() < 1e-9 * k[5][5]);
+    assert!((k[(2, 2)] - mat.e * sec.area() / l).abs() < 1e-6 * k[(2, 2)]);
+    assert!(
+        (k[(5, 5)] - mat.shear_modulus() * 2.0 * sec.second_moment() / l).abs() < 1e-9 * k[(5, 5)]
+    );
 }
 
 #[test]
@@ -155,12 +157,12 @@ fn element_is_symmetric_and_has_six_rigid_modes() {
         let (k, m) = (stiffness(&sec, &mat, 0.03), mass(&sec, &mat, 0.03));
         for i in 0..12 {
             for j in 0..12 {
-                assert_eq!(k[i][j], k[j][i]);
-                assert_eq!(m[i][j], m[j][i]);
+                assert_eq!(k[(i, j)], k[(j, i)]);
+                assert_eq!(m[(i, j)], m[(j, i)]);
             }
         }
-        let km = Mat::<f64>::from_fn(12, 12, |i, j| k[i][j]);
-        let mm = Mat::<f64>::from_fn(12, 12, |i, j| m[i][j]);
+        let km = Mat::<f64>::from_fn(12, 12, |i, j| k[(i, j)]);
+        let mm = Mat::<f64>::from_fn(12, 12, |i, j| m[(i, j)]);
         let p = dense_modes(&km, &mm, 12).unwrap();
         let top = p.values[11];
         // zero modes are zero to round-off (1e-12 of the largest eigenvalue)
@@ -351,7 +353,7 @@ fn element_gyroscopic_is_skew_and_matches_disk_law_for_rigid_tilt() {
     let g = super::gyroscopic::element_gyroscopic(&sec, &mat, l);
     for i in 0..12 {
         for j in 0..12 {
-            assert_eq!(g[i][j], -g[j][i]);
+            assert_eq!(g[(i, j)], -g[(j, i)]);
         }
     }
     // rigid tilts: about x (uy = −z α, θx = α), about y (ux = z β, θy = β)
@@ -364,7 +366,7 @@ fn element_gyroscopic_is_skew_and_matches_disk_law_for_rigid_tilt() {
         qb[6 * node + 4] = 1.0;
     }
     let v: f64 = (0..12)
-        .map(|i| (0..12).map(|j| qa[i] * g[i][j] * qb[j]).sum::<f64>())
+        .map(|i| (0..12).map(|j| qa[i] * g[(i, j)] * qb[j]).sum::<f64>())
         .sum();
     // equals a disk of polar inertia ρ I_p L = 2ρIL (interpolation is exact for rigid motion)
     let want = 2.0 * mat.rho * sec.second_moment() * l;

@@ -6,6 +6,10 @@
 //! rotary inertia. The element axis is global z, so local and global frames coincide.
 
 use crate::material::Material;
+use nalgebra::SMatrix;
+
+/// A 12×12 element matrix over [node 1 DOFs 0–5, node 2 DOFs 0–5] (units per entry).
+pub type Matrix12 = SMatrix<f64, 12, 12>;
 
 /// Cross-section properties of a circular (hollow or solid) section.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -43,17 +47,8 @@ pub fn shear_parameter(section: &Section, material: &Material, l: f64) -> f64 {
         / (kappa * material.shear_modulus() * section.area() * l * l)
 }
 
-#[allow(clippy::needless_range_loop)]
-fn symmetrize(k: &mut [[f64; 12]; 12]) {
-    for i in 0..12 {
-        for j in 0..i {
-            k[i][j] = k[j][i];
-        }
-    }
-}
-
 /// Element stiffness matrix (N/m, N, N·m/rad) of length `l` (m).
-pub fn stiffness(section: &Section, material: &Material, l: f64) -> [[f64; 12]; 12] {
+pub fn stiffness(section: &Section, material: &Material, l: f64) -> Matrix12 {
     let e = material.e;
     let i = section.second_moment();
     let phi = shear_parameter(section, material, l);
@@ -64,42 +59,42 @@ pub fn stiffness(section: &Section, material: &Material, l: f64) -> [[f64; 12]; 
     let k5 = (2.0 - phi) * e * i / (d * l);
     let ea = e * section.area() / l;
     let gj = material.shear_modulus() * 2.0 * i / l;
-    let mut k = [[0.0; 12]; 12];
+    let mut k = Matrix12::zeros();
     // x–z bending
-    k[0][0] = k1;
-    k[6][6] = k1;
-    k[0][6] = -k1;
-    k[0][4] = k2;
-    k[0][10] = k2;
-    k[4][6] = -k2;
-    k[6][10] = -k2;
-    k[4][4] = k4;
-    k[10][10] = k4;
-    k[4][10] = k5;
+    k[(0, 0)] = k1;
+    k[(6, 6)] = k1;
+    k[(0, 6)] = -k1;
+    k[(0, 4)] = k2;
+    k[(0, 10)] = k2;
+    k[(4, 6)] = -k2;
+    k[(6, 10)] = -k2;
+    k[(4, 4)] = k4;
+    k[(10, 10)] = k4;
+    k[(4, 10)] = k5;
     // y–z bending
-    k[1][1] = k1;
-    k[7][7] = k1;
-    k[1][7] = -k1;
-    k[1][3] = -k2;
-    k[1][9] = -k2;
-    k[3][7] = k2;
-    k[7][9] = k2;
-    k[3][3] = k4;
-    k[9][9] = k4;
-    k[3][9] = k5;
+    k[(1, 1)] = k1;
+    k[(7, 7)] = k1;
+    k[(1, 7)] = -k1;
+    k[(1, 3)] = -k2;
+    k[(1, 9)] = -k2;
+    k[(3, 7)] = k2;
+    k[(7, 9)] = k2;
+    k[(3, 3)] = k4;
+    k[(9, 9)] = k4;
+    k[(3, 9)] = k5;
     // axial, torsion
-    k[2][2] = ea;
-    k[8][8] = ea;
-    k[2][8] = -ea;
-    k[5][5] = gj;
-    k[11][11] = gj;
-    k[5][11] = -gj;
-    symmetrize(&mut k);
+    k[(2, 2)] = ea;
+    k[(8, 8)] = ea;
+    k[(2, 8)] = -ea;
+    k[(5, 5)] = gj;
+    k[(11, 11)] = gj;
+    k[(5, 11)] = -gj;
+    k.fill_lower_triangle_with_upper_triangle();
     k
 }
 
 /// Consistent element mass matrix (kg, kg·m, kg·m²) of length `l` (m), rotary inertia included.
-pub fn mass(section: &Section, material: &Material, l: f64) -> [[f64; 12]; 12] {
+pub fn mass(section: &Section, material: &Material, l: f64) -> Matrix12 {
     let rho = material.rho;
     let a = section.area();
     let i = section.second_moment();
@@ -118,39 +113,39 @@ pub fn mass(section: &Section, material: &Material, l: f64) -> [[f64; 12]; 12] {
     let r2 = fr * (1.0 / 10.0 - phi / 2.0) * l;
     let r3 = fr * (2.0 / 15.0 + phi / 6.0 + p2 / 3.0) * l * l;
     let r4 = fr * (1.0 / 30.0 + phi / 6.0 - p2 / 6.0) * l * l;
-    let mut m = [[0.0; 12]; 12];
+    let mut m = Matrix12::zeros();
     // x–z translational + rotary
-    m[0][0] = m1 + r1;
-    m[6][6] = m1 + r1;
-    m[0][4] = m2 + r2;
-    m[0][6] = m3 - r1;
-    m[0][10] = -m4 + r2;
-    m[4][4] = m5 + r3;
-    m[10][10] = m5 + r3;
-    m[4][6] = m4 - r2;
-    m[4][10] = -m7 - r4;
-    m[6][10] = -m2 - r2;
+    m[(0, 0)] = m1 + r1;
+    m[(6, 6)] = m1 + r1;
+    m[(0, 4)] = m2 + r2;
+    m[(0, 6)] = m3 - r1;
+    m[(0, 10)] = -m4 + r2;
+    m[(4, 4)] = m5 + r3;
+    m[(10, 10)] = m5 + r3;
+    m[(4, 6)] = m4 - r2;
+    m[(4, 10)] = -m7 - r4;
+    m[(6, 10)] = -m2 - r2;
     // y–z translational + rotary
-    m[1][1] = m1 + r1;
-    m[7][7] = m1 + r1;
-    m[1][3] = -m2 - r2;
-    m[1][7] = m3 - r1;
-    m[1][9] = m4 - r2;
-    m[3][3] = m5 + r3;
-    m[9][9] = m5 + r3;
-    m[3][7] = -m4 + r2;
-    m[3][9] = -m7 - r4;
-    m[7][9] = m2 + r2;
+    m[(1, 1)] = m1 + r1;
+    m[(7, 7)] = m1 + r1;
+    m[(1, 3)] = -m2 - r2;
+    m[(1, 7)] = m3 - r1;
+    m[(1, 9)] = m4 - r2;
+    m[(3, 3)] = m5 + r3;
+    m[(9, 9)] = m5 + r3;
+    m[(3, 7)] = -m4 + r2;
+    m[(3, 9)] = -m7 - r4;
+    m[(7, 9)] = m2 + r2;
     // axial, torsion
     let ma = rho * a * l;
-    m[2][2] = ma / 3.0;
-    m[8][8] = ma / 3.0;
-    m[2][8] = ma / 6.0;
+    m[(2, 2)] = ma / 3.0;
+    m[(8, 8)] = ma / 3.0;
+    m[(2, 8)] = ma / 6.0;
     let mj = rho * 2.0 * i * l;
-    m[5][5] = mj / 3.0;
-    m[11][11] = mj / 3.0;
-    m[5][11] = mj / 6.0;
-    symmetrize(&mut m);
+    m[(5, 5)] = mj / 3.0;
+    m[(11, 11)] = mj / 3.0;
+    m[(5, 11)] = mj / 6.0;
+    m.fill_lower_triangle_with_upper_triangle();
     m
 }
 

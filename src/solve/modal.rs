@@ -206,10 +206,10 @@ pub fn strain_energy_shares(sys: &System, q: &[f64]) -> EnergyShares {
         let u: Vec<f64> = (0..12).map(|i| q[6 * el.nodes[i / 6] + i % 6]).collect();
         for i in 0..12 {
             for j in 0..12 {
-                if ke[i][j] == 0.0 {
+                if ke[(i, j)] == 0.0 {
                     continue;
                 }
-                let v = 0.5 * u[i] * ke[i][j] * u[j];
+                let v = 0.5 * u[i] * ke[(i, j)] * u[j];
                 match part_of(i) {
                     Part::Bending => e.shaft_bending[el.shaft] += v,
                     Part::Torsion => e.shaft_torsion[el.shaft] += v,

@@ -216,7 +216,7 @@ fn collect(sys: &System, u: Vec<f64>, rigid_accelerations: Vec<f64>) -> StaticRe
                 let ke = timoshenko::stiffness(&el.section, &el.material, el.length);
                 let ue: Vec<f64> = (0..12).map(|i| u[6 * el.nodes[i / 6] + i % 6]).collect();
                 let fe: Vec<f64> = (0..12)
-                    .map(|i| (0..12).map(|j| ke[i][j] * ue[j]).sum())
+                    .map(|i| (0..12).map(|j| ke[(i, j)] * ue[j]).sum())
                     .collect();
                 let st = |pos: f64, s: f64, o: usize| SectionForces {
                     position: pos,

@@ -452,7 +452,7 @@ fn section_functional(sys: &System, s: usize, position: f64, comp: usize) -> Vec
     let ke = timoshenko::stiffness(&el.section, &el.material, el.length);
     // Station at node 0: −(K_e u)[comp]; at node 1: +(K_e u)[6 + comp].
     let mut l = Vec::with_capacity(12);
-    for (j, (a, b)) in ke[comp].iter().zip(&ke[6 + comp]).enumerate() {
+    for (j, (a, b)) in ke.row(comp).iter().zip(ke.row(6 + comp).iter()).enumerate() {
         let v = -(1.0 - t) * a + t * b;
         if v != 0.0 {
             l.push((6 * el.nodes[j / 6] + j % 6, v));
