@@ -123,6 +123,23 @@ impl Control {
 }
 
 #[cfg(test)]
+impl Control {
+    /// A control whose own token is stopped by its progress callback once `done` reaches
+    /// `steps` (tests of partial results; the token is private to this control).
+    pub(crate) fn stopping_at(steps: u64) -> Control {
+        let token = StopToken::new();
+        let stopper = token.clone();
+        Control::none()
+            .with_stop(token)
+            .with_progress_fn(move |_, done, _| {
+                if done >= steps {
+                    stopper.stop();
+                }
+            })
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 

@@ -42,7 +42,7 @@ fn paper_system_10mm() -> &'static Result<(System, PhaseTable), String> {
 
 /// Run parameters: the LTCA table, mesh damping ζ = 0.05, the mesh probes plus the input
 /// shaft's torque between input and pinion (5 probes).
-fn paper_params(sys: &System, k: &PhaseTable, reduction: Reduction) -> DynamicsParams {
+pub(crate) fn paper_params(sys: &System, k: &PhaseTable, reduction: Reduction) -> DynamicsParams {
     let mut law = MeshLaw::table(k.clone());
     law.damping = Some(MeshDamping::Ratio(0.05));
     let mut probes = super::probes::default_probes(sys);

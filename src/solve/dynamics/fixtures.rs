@@ -15,7 +15,7 @@
 //! ε_β = b·sin β/(π m_n), scaled to a mean of 5e8 N/m. The crate's real paper gearbox, with
 //! the LTCA stiffness, is `crate::examples` (used by the benchmarks).
 
-use super::{DynamicsParams, MeshDamping, MeshLaw, Probe, Reduction, SectionComponent};
+use super::{DynamicsParams, Reduction};
 use crate::fe::{assemble, System};
 use crate::model::GearboxSpec;
 use crate::table::PhaseTable;
@@ -68,20 +68,27 @@ pub fn paper_stiffness_table() -> PhaseTable {
 }
 
 /// Run parameters of the paper case: the stand-in table, mesh damping ζ = 0.05, default probes
-/// plus the input shaft's torque between input and pinion.
+/// plus the input shaft's torque between input and pinion (the benchmarks' parameters with the
+/// stand-in table).
 pub fn paper_params(reduction: Reduction) -> DynamicsParams {
-    let mut law = MeshLaw::table(paper_stiffness_table());
-    law.damping = Some(MeshDamping::Ratio(0.05));
-    let mut probes = super::probes::default_probes(&paper_gearbox_system());
-    probes.push(Probe::Section {
-        shaft: "input".into(),
-        position: 20.0 * MM,
-        component: SectionComponent::Torque,
-    });
-    DynamicsParams {
-        meshes: vec![law],
-        probes,
-        reduction,
-        ..DynamicsParams::default()
-    }
+    super::bench::paper_params(&paper_gearbox_system(), &paper_stiffness_table(), reduction)
+}
+
+/// The paper case (`paper_params`) over `sweep` with the full model and with `reduction`, for
+/// comparisons of a reduction against the full model.
+pub fn full_and_reduced(
+    sys: &System,
+    sweep: &crate::sweep::SpeedProfile,
+    reduction: Reduction,
+) -> (super::DynamicsResults, super::DynamicsResults) {
+    let run = |r| {
+        super::simulate(
+            sys,
+            sweep,
+            &paper_params(r),
+            &crate::control::Control::none(),
+        )
+        .expect("the paper case runs")
+    };
+    (run(Reduction::Full), run(reduction))
 }

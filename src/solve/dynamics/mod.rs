@@ -78,7 +78,7 @@ mod space;
 pub use bench::bench_cases;
 #[cfg(test)]
 pub(crate) use fixtures::{
-    paper_gearbox_spec, paper_gearbox_system, paper_params, paper_stiffness_table,
+    full_and_reduced, paper_gearbox_spec, paper_gearbox_system, paper_params, paper_stiffness_table,
 };
 pub use newmark::simulate;
 pub use probes::{Dof, MeshQuantity, MotionKind, Probe, SectionComponent};

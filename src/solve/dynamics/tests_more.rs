@@ -88,20 +88,7 @@ fn reduced_model_matches_the_full_model_on_mesh_force() {
         to: 8000.0 * RPM,
         duration: 0.1,
     };
-    let full = simulate(
-        &sys,
-        &sweep,
-        &paper_params(Reduction::Full),
-        &Control::none(),
-    )
-    .unwrap();
-    let red = simulate(
-        &sys,
-        &sweep,
-        &paper_params(Reduction::Cutoff(20_000.0)),
-        &Control::none(),
-    )
-    .unwrap();
+    let (full, red) = full_and_reduced(&sys, &sweep, Reduction::Cutoff(20_000.0));
     let fs = full.meshes[0].static_force;
     let (a, b) = (&full.probes[0].values, &red.probes[0].values);
     let err = a

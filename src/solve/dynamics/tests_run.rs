@@ -2,7 +2,7 @@
 
 use super::tests::{small_spec, sys_of};
 use super::*;
-use crate::control::{Control, StopToken};
+use crate::control::Control;
 use crate::solve::oned::MeshStiffness;
 use crate::sweep::SpeedProfile;
 use crate::units::{MM, RPM};
@@ -12,15 +12,7 @@ use crate::units::{MM, RPM};
 #[test]
 fn stop_request_keeps_the_partial_result() {
     let sys = sys_of(&small_spec());
-    let token = StopToken::new();
-    let stopper = token.clone();
-    let control = Control::none()
-        .with_stop(token)
-        .with_progress_fn(move |_, done, _| {
-            if done >= 3 * 4096 {
-                stopper.stop();
-            }
-        });
+    let control = Control::stopping_at(3 * 4096);
     let sweep = SpeedProfile::Constant {
         speed: 3000.0 * RPM,
         duration: 1.0,
@@ -342,20 +334,7 @@ fn reduction_by_mode_count_on_a_fine_mesh_matches_the_full_model() {
         to: 6600.0 * RPM,
         duration: 0.02,
     };
-    let full = simulate(
-        &sys,
-        &sweep,
-        &paper_params(Reduction::Full),
-        &Control::none(),
-    )
-    .unwrap();
-    let red = simulate(
-        &sys,
-        &sweep,
-        &paper_params(Reduction::Modes(22)),
-        &Control::none(),
-    )
-    .unwrap();
+    let (full, red) = full_and_reduced(&sys, &sweep, Reduction::Modes(22));
     let fs = full.meshes[0].static_force;
     let err = full.probes[0]
         .values
@@ -438,20 +417,7 @@ fn free_rolling_train_runs_full_and_reduced() {
         to: 8000.0 * RPM,
         duration: 0.05,
     };
-    let full = simulate(
-        &sys,
-        &sweep,
-        &paper_params(Reduction::Full),
-        &Control::none(),
-    )
-    .unwrap();
-    let red = simulate(
-        &sys,
-        &sweep,
-        &paper_params(Reduction::Cutoff(20_000.0)),
-        &Control::none(),
-    )
-    .unwrap();
+    let (full, red) = full_and_reduced(&sys, &sweep, Reduction::Cutoff(20_000.0));
     let fs = full.meshes[0].static_force;
     let expect = 100.0 / r1 / (1.0 - sys.meshes[0].geometry.normal[2].powi(2)).sqrt();
     assert!((fs - expect).abs() < 1e-6 * expect, "{fs} vs {expect}");
@@ -497,20 +463,7 @@ fn reduced_model_with_coupled_damping_matches_the_full_model() {
         to: 8000.0 * RPM,
         duration: 0.05,
     };
-    let full = simulate(
-        &sys,
-        &sweep,
-        &paper_params(Reduction::Full),
-        &Control::none(),
-    )
-    .unwrap();
-    let red = simulate(
-        &sys,
-        &sweep,
-        &paper_params(Reduction::Cutoff(20_000.0)),
-        &Control::none(),
-    )
-    .unwrap();
+    let (full, red) = full_and_reduced(&sys, &sweep, Reduction::Cutoff(20_000.0));
     let fs = full.meshes[0].static_force;
     let err = full.probes[0]
         .values

@@ -266,15 +266,7 @@ fn a_stop_request_keeps_the_partial_result() {
         speed: 3000.0 * RPM,
         duration: 1.0, // 1400 mesh cycles, 44800 steps
     };
-    let token = StopToken::new();
-    let stopper = token.clone();
-    let control = Control::none()
-        .with_stop(token)
-        .with_progress_fn(move |_, done, _| {
-            if done >= 3 * 4096 {
-                stopper.stop();
-            }
-        });
+    let control = Control::stopping_at(3 * 4096);
     let r = simulate(&m, &sp, &params(30.0, Record::default()), &control).unwrap();
     assert!(r.run.interrupted && r.run.divergence.is_none());
     assert_eq!(r.run.steps, 3 * 4096);
