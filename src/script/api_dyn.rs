@@ -3,6 +3,7 @@
 
 use super::api_box::Gearbox;
 use super::api_oned::{stiffness_of, OnedRun};
+use super::api_series::Row;
 use super::api_sweep::torque_of;
 use super::args::{count, engine_err, fail, num, type_of, Opts, RResult};
 use super::{def, getter, run_control, Ctx};
@@ -277,6 +278,19 @@ fn summary(r: &Run3d) -> String {
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<Run3d>("dynamics_results");
     engine.register_type_with_name::<Reduction>("reduction");
+    register_simulate(engine, ctx);
+    register_results(engine);
+    register_run_record(engine);
+    register_probes(engine);
+    register_export(engine, ctx);
+    register_compare(engine);
+    engine.register_fn("to_string", |r: &mut Run3d| summary(r));
+    engine.register_fn("to_debug", |r: &mut Run3d| summary(r));
+    engine.register_fn("to_string", |r: &mut Reduction| format!("{r:?}"));
+}
+
+/// `modes(n)` and `box.simulate(sweep[, opts])`.
+fn register_simulate(engine: &mut Engine, ctx: &Ctx) {
     def(engine, "modes", &["n: int", "reduction"],
         "Pseudo-modal reduction to the n lowest modes with the mean mesh stiffness (plus static corrections), for simulate(…, #{ reduction: modes(n) }).",
         |n: Dynamic| -> RResult<Reduction> { Ok(Reduction::Modes(count(&n, "modes: n", 1)?)) });
@@ -291,69 +305,40 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             def(engine, "simulate", params, doc, move |nc: NativeCallContext, b: &mut Gearbox, s: SpeedProfile, m: Map| run(&c, &nc, b, &s, &m));
         }
     }
-    getter(
-        engine,
-        "dynamics_results",
-        "mesh_force",
-        "series",
-        "Total normal force of the first mesh over time (N).",
-        |r: &mut Run3d| r.first_mesh(MeshQuantity::Force),
-    );
-    getter(
-        engine,
-        "dynamics_results",
-        "elastic_force",
-        "series",
-        "Elastic normal force of the first mesh over time (N).",
-        |r: &mut Run3d| r.first_mesh(MeshQuantity::ElasticForce),
-    );
-    getter(
-        engine,
-        "dynamics_results",
-        "dte",
-        "series",
-        "Transverse DTE of the first mesh over time (m).",
-        |r: &mut Run3d| r.first_mesh(MeshQuantity::Dte),
-    );
-    getter(
-        engine,
-        "dynamics_results",
-        "deflection",
-        "series",
-        "Normal deflection of the first mesh over time (m).",
-        |r: &mut Run3d| r.first_mesh(MeshQuantity::Deflection),
-    );
-    getter(
-        engine,
-        "dynamics_results",
-        "speed",
-        "series",
-        "Input-shaft speed over time (rad/s).",
-        |r: &mut Run3d| {
-            Series::on_time("speed", "rad/s", &r.time, Arc::new(r.results.speed.clone()))
-        },
-    );
-    getter(
-        engine,
-        "dynamics_results",
-        "time",
-        "series",
-        "Times of the samples (s).",
-        |r: &mut Run3d| Series::on_time("time", "s", &r.time, Arc::clone(&r.time)),
-    );
-    getter(
-        engine,
-        "dynamics_results",
-        "dynamic_factor",
-        "number",
-        "Dynamic factor of the first mesh (–).",
-        |r: &mut Run3d| {
-            r.results
-                .meshes
-                .first()
-                .map_or(f64::NAN, |m| m.dynamic_factor)
-        },
-    );
+}
+
+/// The first mesh's series, speed and time over time (s).
+fn register_results(engine: &mut Engine) {
+    #[rustfmt::skip]
+    let mesh: [Row<Run3d, RResult<Series>>; 4] = [
+        ("mesh_force", "Total normal force of the first mesh over time (N).", |r| r.first_mesh(MeshQuantity::Force)),
+        ("elastic_force", "Elastic normal force of the first mesh over time (N).", |r| r.first_mesh(MeshQuantity::ElasticForce)),
+        ("dte", "Transverse DTE of the first mesh over time (m).", |r| r.first_mesh(MeshQuantity::Dte)),
+        ("deflection", "Normal deflection of the first mesh over time (m).", |r| r.first_mesh(MeshQuantity::Deflection)),
+    ];
+    for (name, doc, f) in mesh {
+        getter(engine, "dynamics_results", name, "series", doc, f);
+    }
+    #[rustfmt::skip]
+    let curves: [Row<Run3d, Series>; 2] = [
+        ("speed", "Input-shaft speed over time (rad/s).", |r| Series::on_time("speed", "rad/s", &r.time, Arc::new(r.results.speed.clone()))),
+        ("time", "Times of the samples (s).", |r| Series::on_time("time", "s", &r.time, Arc::clone(&r.time))),
+    ];
+    for (name, doc, f) in curves {
+        getter(engine, "dynamics_results", name, "series", doc, f);
+    }
+}
+
+/// Dynamic factor, probe names, steps, step (s), interruption, reduction and wall times.
+fn register_run_record(engine: &mut Engine) {
+    #[rustfmt::skip]
+    let numbers: [Row<Run3d, f64>; 2] = [
+        ("dynamic_factor", "Dynamic factor of the first mesh (–).", |r| r.results.meshes.first().map_or(f64::NAN, |m| m.dynamic_factor)),
+        ("step", "Time step (s).", |r| r.results.run.step),
+    ];
+    for (name, doc, f) in numbers {
+        getter(engine, "dynamics_results", name, "number", doc, f);
+    }
     getter(
         engine,
         "dynamics_results",
@@ -375,14 +360,6 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "int",
         "Steps taken.",
         |r: &mut Run3d| r.results.run.steps as INT,
-    );
-    getter(
-        engine,
-        "dynamics_results",
-        "step",
-        "number",
-        "Time step (s).",
-        |r: &mut Run3d| r.results.run.step,
     );
     getter(
         engine,
@@ -421,6 +398,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             m
         },
     );
+}
+
+/// `probe(shaft, at, dof)`, `probe(name)`, `torque_at(shaft, at)`, `torques()`.
+fn register_probes(engine: &mut Engine) {
     def(engine, "probe", &["r: &mut dynamics_results", "shaft: string", "at: number", "dof: string", "series"],
         "A recorded node displacement (m, rad) at the node nearest to `at` (m) on a shaft: dof ux, uy, uz, theta_x, theta_y, theta_z.",
         |r: &mut Run3d, shaft: &str, at: Dynamic, d: &str| -> RResult<Series> {
@@ -475,6 +456,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
                 .collect()
         },
     );
+}
+
+/// `r.to_csv(path)`.
+fn register_export(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(
         engine,
@@ -493,6 +478,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             super::api_plot::save_bytes(&c, path, text.as_bytes())
         },
     );
+}
+
+/// `compare(r1, r3)`.
+fn register_compare(engine: &mut Engine) {
     def(engine, "compare", &["r1: oned_results", "r3: dynamics_results", "map"],
         "The paper's comparison: #{ dynamic_factor_1d, dynamic_factor_3d, difference, peak_rpm_1d, peak_rpm_3d } of the first mesh.",
         |r1: OnedRun, r3: Run3d| -> RResult<Map> {
@@ -509,7 +498,4 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             out.insert("peak_rpm_3d".into(), Dynamic::from_float(c.peak_speed_3d.map_or(f64::NAN, |w| w / RPM)));
             Ok(out)
         });
-    engine.register_fn("to_string", |r: &mut Run3d| summary(r));
-    engine.register_fn("to_debug", |r: &mut Run3d| summary(r));
-    engine.register_fn("to_string", |r: &mut Reduction| format!("{r:?}"));
 }

@@ -2,6 +2,7 @@
 //! series, summaries, envelopes, plots and files; and the run warnings shared with 3D runs.
 
 use super::api_oned::{OnedRun, Steady};
+use super::api_series::Row;
 use super::args::{engine_err, fail, RResult};
 use super::{def, getter, warn_call, Ctx};
 use crate::series::{fmt_num, Series};
@@ -129,6 +130,24 @@ fn steady_series(s: &SteadyResults, name: &str) -> RResult<Series> {
 
 /// Register the getters, envelopes, plots and files of 1D runs and steady points.
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
+    register_run_series(engine);
+    register_run_summary(engine);
+    register_run_envelopes(engine);
+    register_run_files(engine, ctx);
+    register_steady(engine);
+    engine.register_fn("to_string", |r: &mut OnedRun| run_summary(r));
+    engine.register_fn("to_debug", |r: &mut OnedRun| run_summary(r));
+    engine.register_fn("to_string", |s: &mut Steady| {
+        format!(
+            "steady-state points: {} speeds, static force {} N",
+            s.0.speed.len(),
+            fmt_num(s.0.static_force)
+        )
+    });
+}
+
+/// The recorded quantities of a 1D run as series over time (s), and the times themselves.
+fn register_run_series(engine: &mut Engine) {
     for (name, q, doc) in [
         (
             "mesh_force",
@@ -184,70 +203,24 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "Times of the recorded samples (s).",
         |r: &mut OnedRun| Series::on_time("time", "s", &r.time, Arc::clone(&r.time)),
     );
-    getter(
-        engine,
-        "oned_results",
-        "dynamic_factor",
-        "number",
-        "Largest total mesh force / static force (–).",
-        |r: &mut OnedRun| r.results.dynamic_factor,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "static_force",
-        "number",
-        "Static mesh force T/r_b1 (N).",
-        |r: &mut OnedRun| r.results.static_force,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "max_force",
-        "number",
-        "Largest total mesh force (N).",
-        |r: &mut OnedRun| r.results.max_force,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "min_force",
-        "number",
-        "Smallest total mesh force (N).",
-        |r: &mut OnedRun| r.results.min_force,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "contact_loss_share",
-        "number",
-        "Share of time without contact (0–1).",
-        |r: &mut OnedRun| r.results.contact_loss_share,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "back_contact_share",
-        "number",
-        "Share of time in back-flank contact (0–1).",
-        |r: &mut OnedRun| r.results.back_contact_share,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "natural_frequency",
-        "number",
-        "Mesh natural frequency at the initial torque (Hz).",
-        |r: &mut OnedRun| r.results.natural_frequency,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "step",
-        "number",
-        "Time step (s).",
-        |r: &mut OnedRun| r.results.run.step,
-    );
+}
+
+/// The summary of a 1D run: forces (N), shares (0–1), natural frequency (Hz), the run record.
+fn register_run_summary(engine: &mut Engine) {
+    #[rustfmt::skip]
+    let numbers: [Row<OnedRun, f64>; 8] = [
+        ("dynamic_factor", "Largest total mesh force / static force (–).", |r| r.results.dynamic_factor),
+        ("static_force", "Static mesh force T/r_b1 (N).", |r| r.results.static_force),
+        ("max_force", "Largest total mesh force (N).", |r| r.results.max_force),
+        ("min_force", "Smallest total mesh force (N).", |r| r.results.min_force),
+        ("contact_loss_share", "Share of time without contact (0–1).", |r| r.results.contact_loss_share),
+        ("back_contact_share", "Share of time in back-flank contact (0–1).", |r| r.results.back_contact_share),
+        ("natural_frequency", "Mesh natural frequency at the initial torque (Hz).", |r| r.results.natural_frequency),
+        ("step", "Time step (s).", |r| r.results.run.step),
+    ];
+    for (name, doc, f) in numbers {
+        getter(engine, "oned_results", name, "number", doc, f);
+    }
     getter(
         engine,
         "oned_results",
@@ -256,22 +229,18 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         "Steps taken.",
         |r: &mut OnedRun| r.results.run.steps as INT,
     );
-    getter(
-        engine,
-        "oned_results",
-        "interrupted",
-        "bool",
-        "True when Ctrl-C stopped the run (results partial).",
-        |r: &mut OnedRun| r.results.run.interrupted,
-    );
-    getter(
-        engine,
-        "oned_results",
-        "diverged",
-        "bool",
-        "True when the run stopped because the state blew up (results partial).",
-        |r: &mut OnedRun| r.results.run.divergence.is_some(),
-    );
+    #[rustfmt::skip]
+    let flags: [Row<OnedRun, bool>; 2] = [
+        ("interrupted", "True when Ctrl-C stopped the run (results partial).", |r| r.results.run.interrupted),
+        ("diverged", "True when the run stopped because the state blew up (results partial).", |r| r.results.run.divergence.is_some()),
+    ];
+    for (name, doc, f) in flags {
+        getter(engine, "oned_results", name, "bool", doc, f);
+    }
+}
+
+/// `r.envelope(name)` and `r.plot(what)`.
+fn register_run_envelopes(engine: &mut Engine) {
     def(engine, "envelope", &["r: &mut oned_results", "name: string", "series"],
         "Per-mesh-cycle envelope against pinion speed (rad/s): force_max, force_min, force_rms (N), dte_max, dte_min, dte_rms, deflection_max, deflection_min, deflection_rms (m).",
         |r: &mut OnedRun, name: &str| envelope_series(&r.results, name));
@@ -291,6 +260,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             };
             Ok(super::api_plot::Plot(crate::plot::LinePlot::from_series(&[r.series(q)?])))
         });
+}
+
+/// `r.to_csv(path)` and `r.to_json(path)`.
+fn register_run_files(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "to_csv", &["r: &mut oned_results", "path: string", "string"],
         "Write the recorded series as CSV (time and one column per quantity); returns the path written.",
@@ -302,7 +275,10 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             let text = serde_json::to_string(&*r.results).map_err(engine_err)?;
             super::api_plot::save_bytes(&c, path, text.as_bytes())
         });
+}
 
+/// The `steady_results` series over speed (rad/s) and their plot.
+fn register_steady(engine: &mut Engine) {
     for (name, doc) in [
         ("force_max", "Largest total mesh force per speed (N)."),
         ("force_min", "Smallest total mesh force per speed (N)."),
@@ -365,14 +341,4 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             p.y_label = "mesh force (N)".into();
             super::api_plot::Plot(p)
         });
-
-    engine.register_fn("to_string", |r: &mut OnedRun| run_summary(r));
-    engine.register_fn("to_debug", |r: &mut OnedRun| run_summary(r));
-    engine.register_fn("to_string", |s: &mut Steady| {
-        format!(
-            "steady-state points: {} speeds, static force {} N",
-            s.0.speed.len(),
-            fmt_num(s.0.static_force)
-        )
-    });
 }

@@ -1,25 +1,26 @@
-//! Spectral bindings: `spectrogram` (with its picture, ridge, frames), `waterfall`, `spectrum`
-//! and `peak`, and
-//! the option parsing the other signal bindings share (`api_order`, `api_report`). Argument
-//! conversion only; the analysis is [`crate::signal`], the pictures [`crate::plot::heatmap`].
+//! Spectral bindings: `spectrogram` (with its picture, ridge, frames), `spectrum` and `peak`,
+//! and the option parsing the other signal bindings share (`api_waterfall`, `api_order`,
+//! `api_report`). Argument conversion only; the analysis is [`crate::signal`], the pictures
+//! [`crate::plot::heatmap`].
 //!
 //! SI in and out: time s, speed rad/s, frequency Hz, angle rad. Only the display axes of the
 //! saved pictures show rpm. A `speed` option takes a speed series (rad/s over s) or one number
 //! (a constant speed, rad/s).
 
 use super::api_plot::save_bytes;
-use super::api_series::to_series;
 use super::api_series::Row;
 use super::args::{count, fail, floats, num, type_of, Opts, RResult};
 use super::{def, getter, Ctx};
-use crate::plot::heatmap::{render_waterfall, spectrogram_svg, HeatmapOptions, WaterfallOptions};
+use crate::plot::heatmap::{spectrogram_svg, HeatmapOptions};
 use crate::series::{fmt_num, Series};
 use crate::signal::fft::{spectrum, SpectrumKind, SpectrumParams};
 use crate::signal::stft::{spectrogram, FrameLength, Spectrogram, SpectrogramParams, XAxis};
 use crate::signal::window::Window;
-use crate::signal::Grid;
 use rhai::{Dynamic, Engine, Map, INT};
 use std::sync::Arc;
+
+/// The waterfall type lives in [`super::api_waterfall`]; re-exported for the report bindings.
+pub use super::api_waterfall::Waterfall;
 
 /// The script's spectrogram: the STFT and how its picture is drawn.
 #[derive(Clone)]
@@ -275,58 +276,6 @@ pub fn series_of(
     }
 }
 
-/// The script's waterfall picture.
-#[derive(Clone)]
-pub struct Waterfall {
-    /// The spectrogram grid (x time in s or speed in rpm, y frequency in Hz).
-    pub grid: Arc<Grid>,
-    /// Picture options.
-    pub opts: WaterfallOptions,
-}
-
-fn waterfall(v: &Dynamic, map: &Map) -> RResult<Waterfall> {
-    const OWN: [&str; 6] = ["title", "width", "height", "max_traces", "range", "span"];
-    let sg = if let Some(s) = v.read_lock::<Spectro>() {
-        Opts::new("waterfall", map, &OWN)?;
-        s.clone()
-    } else {
-        let series = to_series(v, "waterfall: signal")?;
-        let mut keys: Vec<&str> = spectrogram_keys()
-            .into_iter()
-            .filter(|k| !OWN.contains(k) && !["levels", "orders"].contains(k))
-            .collect();
-        keys.extend(OWN);
-        let o = Opts::new("waterfall", map, &keys)?;
-        make_spectrogram(&series, &o, "waterfall")?
-    };
-    // The keys were checked above; wrap the map again to read the picture options.
-    let o = Opts::new(
-        "waterfall",
-        map,
-        &[spectrogram_keys(), OWN.to_vec()].concat(),
-    )?;
-    let grid = sg.sg.grid(sg.axis).map_err(sig_err("waterfall"))?;
-    let mut opts = WaterfallOptions {
-        title: o.str("title")?.unwrap_or_default(),
-        range: range(&o, "waterfall", "range")?,
-        span: o.f64("span")?,
-        ..WaterfallOptions::default()
-    };
-    if let Some(v) = o.get("max_traces") {
-        opts.max_traces = count(v, "waterfall: max_traces", 2)?;
-    }
-    if let Some(v) = o.get("width") {
-        opts.width = count(v, "waterfall: width", 320)? as u32;
-    }
-    if let Some(v) = o.get("height") {
-        opts.height = count(v, "waterfall: height", 200)? as u32;
-    }
-    Ok(Waterfall {
-        grid: Arc::new(grid),
-        opts,
-    })
-}
-
 /// Register the signal-analysis functions and types.
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<Spectro>("spectrogram");
@@ -334,7 +283,6 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     register_spectrogram_properties(engine);
     register_spectrogram_results(engine);
     register_spectra(engine);
-    register_waterfalls(engine, ctx);
 }
 
 /// `spectrogram(signal[, opts])`, its picture (`save`, `to_svg`) and summary.
@@ -467,42 +415,4 @@ fn register_spectra(engine: &mut Engine) {
             m.insert("index".into(), Dynamic::from_int(i as INT));
             Ok(m)
         });
-}
-
-/// `waterfall(data[, opts])`, its `save`, `to_svg` and summary.
-fn register_waterfalls(engine: &mut Engine, ctx: &Ctx) {
-    engine.register_type_with_name::<Waterfall>("waterfall");
-    def(engine, "waterfall", &["data: series | spectrogram", "opts: map", "waterfall"],
-        "Spectra stacked front to back, an alternative to the heatmap: from a spectrogram, or a series with the spectrogram options; #{ title, width, height (px), max_traces (default 40), range [lo, hi], span }.",
-        |v: Dynamic, m: Map| waterfall(&v, &m));
-    def(
-        engine,
-        "waterfall",
-        &["data: series | spectrogram", "waterfall"],
-        "Spectra stacked front to back with the defaults.",
-        |v: Dynamic| waterfall(&v, &Map::new()),
-    );
-    let c = Arc::clone(ctx);
-    def(engine, "save", &["w: &mut waterfall", "path: string", "string"],
-        "Write the waterfall as SVG; relative paths go into the output folder. Returns the path written.",
-        move |w: &mut Waterfall, path: &str| -> RResult<String> {
-            let svg = render_waterfall(&w.grid, &w.opts).map_err(|e| e.to_string())?;
-            save_bytes(&c, path, svg.as_bytes())
-        });
-    def(
-        engine,
-        "to_svg",
-        &["w: &mut waterfall", "string"],
-        "The waterfall as SVG text.",
-        |w: &mut Waterfall| -> RResult<String> {
-            render_waterfall(&w.grid, &w.opts).map_err(|e| e.to_string().into())
-        },
-    );
-    engine.register_fn("to_string", |w: &mut Waterfall| {
-        format!(
-            "waterfall of `{}`: {} spectra; save it with .save(\"name.svg\")",
-            w.grid.name,
-            w.grid.nx()
-        )
-    });
 }

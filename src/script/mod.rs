@@ -29,6 +29,7 @@ mod api_signal;
 mod api_ste;
 mod api_ste_table;
 mod api_sweep;
+mod api_waterfall;
 
 use rhai::{Dynamic, Engine, FuncRegistration, RhaiNativeFunc, Scope, Variant, AST};
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -209,6 +210,7 @@ pub fn engine(ctx: &Ctx) -> Engine {
     api_dyn::register(&mut engine, ctx);
     api_plot::register(&mut engine, ctx);
     api_signal::register(&mut engine, ctx);
+    api_waterfall::register(&mut engine, ctx);
     api_order::register(&mut engine, ctx);
     api_report::register(&mut engine, ctx);
     api_io::register(&mut engine, ctx);
