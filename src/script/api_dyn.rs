@@ -2,16 +2,14 @@
 //! the paper's 1D-versus-3D comparison `compare(r1, r3)`.
 
 use super::api_box::Gearbox;
-use super::api_oned::{stiffness_of, OnedRun};
+use super::api_dyn_opts::{dof, params_of};
+use super::api_oned::OnedRun;
 use super::api_series::Row;
-use super::api_sweep::torque_of;
-use super::args::{count, engine_err, fail, num, type_of, Opts, RResult};
+use super::args::{count, engine_err, fail, num, RResult};
 use super::{def, getter, run_control, Ctx};
 use crate::series::{fmt_num, Series};
-use crate::solve::dynamics::probes::{Dof, MeshQuantity, MotionKind, Probe, SectionComponent};
-use crate::solve::dynamics::{
-    self, DampingModel, DynamicsParams, DynamicsResults, MeshDamping, MeshLaw, Reduction,
-};
+use crate::solve::dynamics::probes::{MeshQuantity, MotionKind, Probe, SectionComponent};
+use crate::solve::dynamics::{self, DynamicsResults, Reduction};
 use crate::sweep::SpeedProfile;
 use crate::units::RPM;
 use rhai::{Array, Dynamic, Engine, Map, NativeCallContext, INT};
@@ -26,185 +24,6 @@ pub struct Run3d {
     pub probes: Arc<Vec<Probe>>,
     /// Times of the samples (s).
     pub time: Arc<Vec<f64>>,
-}
-
-fn mesh_quantity(s: &str) -> RResult<MeshQuantity> {
-    Ok(match s {
-        "force" | "mesh_force" => MeshQuantity::Force,
-        "elastic_force" => MeshQuantity::ElasticForce,
-        "deflection" => MeshQuantity::Deflection,
-        "dte" => MeshQuantity::Dte,
-        "stiffness" => MeshQuantity::Stiffness,
-        "phase" => MeshQuantity::Phase,
-        "contact" => MeshQuantity::Contact,
-        o => return fail(format!("probe: mesh quantity \"{o}\" is unknown; use force, elastic_force, deflection, dte, stiffness, phase or contact")),
-    })
-}
-
-fn dof(s: &str) -> RResult<Dof> {
-    Dof::from_name(s).map_or_else(
-        || {
-            fail(format!(
-                "probe: dof \"{s}\" is unknown; use ux, uy, uz, theta_x, theta_y or theta_z"
-            ))
-        },
-        Ok,
-    )
-}
-
-fn probe_of(v: &Dynamic, i: usize) -> RResult<Probe> {
-    if v.clone().into_string().is_ok_and(|s| s == "energy") {
-        return Ok(Probe::Energy);
-    }
-    let Some(m) = v.read_lock::<Map>() else {
-        return fail(format!("probe {i} must be a map (#{{ mesh, quantity }}, #{{ shaft, at, dof, kind }}, #{{ shaft, at, section }}, #{{ bearing, dof }}) or \"energy\", got {}", type_of(v)));
-    };
-    let what = format!("probe {i}");
-    let o = Opts::new(
-        &what,
-        &m,
-        &[
-            "mesh", "quantity", "shaft", "at", "dof", "kind", "section", "bearing",
-        ],
-    )?;
-    if let Some(mesh) = o.str("mesh")? {
-        return Ok(Probe::Mesh {
-            mesh,
-            quantity: mesh_quantity(&o.str("quantity")?.unwrap_or_else(|| "force".into()))?,
-        });
-    }
-    if let Some(bearing) = o.str("bearing")? {
-        return Ok(Probe::Bearing {
-            bearing,
-            dof: dof(&o.str("dof")?.unwrap_or_else(|| "uy".into()))?,
-        });
-    }
-    let Some(shaft) = o.str("shaft")? else {
-        return fail(format!(
-            "{what}: give `mesh`, `shaft` (with `at`) or `bearing`"
-        ));
-    };
-    let position = o.req_f64("at")?;
-    if let Some(c) = o.str("section")? {
-        let component = match c.as_str() {
-            "torque" => SectionComponent::Torque,
-            "moment_x" => SectionComponent::MomentX,
-            "moment_y" => SectionComponent::MomentY,
-            "shear_x" => SectionComponent::ShearX,
-            "shear_y" => SectionComponent::ShearY,
-            "axial" => SectionComponent::Axial,
-            o => return fail(format!("{what}: section \"{o}\" is unknown; use torque, moment_x, moment_y, shear_x, shear_y or axial")),
-        };
-        return Ok(Probe::Section {
-            shaft,
-            position,
-            component,
-        });
-    }
-    let kind = match o.str("kind")?.as_deref() {
-        None | Some("displacement") => MotionKind::Displacement,
-        Some("velocity") => MotionKind::Velocity,
-        Some("acceleration") => MotionKind::Acceleration,
-        Some(k) => {
-            return fail(format!(
-                "{what}: kind \"{k}\" is unknown; use displacement, velocity or acceleration"
-            ))
-        }
-    };
-    Ok(Probe::Node {
-        shaft,
-        position,
-        dof: dof(&o.str("dof")?.unwrap_or_else(|| "theta_z".into()))?,
-        kind,
-    })
-}
-
-fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<DynamicsParams> {
-    let o = Opts::new(
-        "simulate",
-        map,
-        &[
-            "stiffness",
-            "steps_per_mesh",
-            "damping_ratio",
-            "mesh_damping_ratio",
-            "mesh_damping",
-            "probes",
-            "every",
-            "reduction",
-            "cutoff",
-            "torque",
-        ],
-    )?;
-    let mut p = DynamicsParams::default();
-    if let Some(k) = o.get("stiffness") {
-        let list: Vec<Dynamic> = match k.read_lock::<Array>() {
-            Some(a) if !(k.is_array() && a.iter().all(|x| x.is_float() || x.is_int())) => a.clone(),
-            _ => vec![k.clone()],
-        };
-        for (i, v) in list.iter().enumerate() {
-            let (stiffness, _) = stiffness_of(v, &format!("simulate: stiffness of mesh {i}"))?;
-            p.meshes.push(MeshLaw {
-                stiffness: Some(stiffness),
-                ..MeshLaw::default()
-            });
-        }
-    }
-    let damping = match (o.f64("mesh_damping_ratio")?, o.f64("mesh_damping")?) {
-        (Some(z), None) => Some(MeshDamping::Ratio(z)),
-        (None, Some(c)) => Some(MeshDamping::Constant(c)),
-        (None, None) => None,
-        _ => {
-            return fail(
-                "simulate: give `mesh_damping_ratio` (–) or `mesh_damping` (N·s/m), not both",
-            )
-        }
-    };
-    if damping.is_some() {
-        p.meshes
-            .resize(sys.meshes.len().max(p.meshes.len()), MeshLaw::default());
-        p.meshes.iter_mut().for_each(|m| m.damping = damping);
-    }
-    if let Some(z) = o.f64("damping_ratio")? {
-        p.damping = DampingModel::Modal { ratio: z };
-    }
-    if let Some(n) = o.f64("steps_per_mesh")? {
-        p.steps_per_mesh = n;
-    }
-    if let Some(e) = o.get("every") {
-        p.every = count(e, "simulate: every", 1)?;
-    }
-    if let Some(t) = o.get("torque") {
-        p.torque = Some(torque_of(t, "simulate: torque")?);
-    }
-    p.reduction = match (o.get("reduction"), o.f64("cutoff")?) {
-        (Some(r), None) => match r.read_lock::<Reduction>() {
-            Some(r) => *r,
-            None => {
-                return fail(format!(
-                    "simulate: `reduction` must be modes(n), got {}",
-                    type_of(r)
-                ))
-            }
-        },
-        (None, Some(f)) => Reduction::Cutoff(f),
-        (None, None) => Reduction::Full,
-        _ => return fail("simulate: give `reduction: modes(n)` or `cutoff: f_max` (Hz), not both"),
-    };
-    p.probes = match o.get("probes") {
-        Some(v) => {
-            let Some(arr) = v.read_lock::<Array>() else {
-                return fail("simulate: `probes` must be an array of probe maps");
-            };
-            let mut list = dynamics::probes::default_probes(sys);
-            for (i, x) in arr.iter().enumerate() {
-                list.push(probe_of(x, i)?);
-            }
-            list
-        }
-        None => b.default_probes(sys),
-    };
-    Ok(p)
 }
 
 fn run(

@@ -7,7 +7,8 @@
 
 use super::api_order::OrderMapObj;
 use super::api_plot::{save_bytes, Plot};
-use super::api_signal::{Spectro, Waterfall};
+use super::api_signal::Spectro;
+use super::api_waterfall::Waterfall;
 use super::args::{count, fail, floats, num, type_of, Opts, RResult};
 use super::{def, getter, Ctx};
 use crate::plot::heatmap::{render_lines, render_waterfall, ChartLine, LineChart, Marker};

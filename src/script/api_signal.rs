@@ -20,7 +20,6 @@ use rhai::{Dynamic, Engine, Map, INT};
 use std::sync::Arc;
 
 /// The waterfall type lives in [`super::api_waterfall`]; re-exported for the report bindings.
-pub use super::api_waterfall::Waterfall;
 
 /// The script's spectrogram: the STFT and how its picture is drawn.
 #[derive(Clone)]

@@ -16,6 +16,7 @@ mod api_box_results;
 mod api_box_runs;
 mod api_core;
 mod api_dyn;
+mod api_dyn_opts;
 mod api_examples;
 mod api_gear;
 mod api_io;
