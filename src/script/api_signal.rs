@@ -19,7 +19,6 @@ use crate::signal::window::Window;
 use rhai::{Dynamic, Engine, Map, INT};
 use std::sync::Arc;
 
-/// The waterfall type lives in [`super::api_waterfall`]; re-exported for the report bindings.
 
 /// The script's spectrogram: the STFT and how its picture is drawn.
 #[derive(Clone)]
