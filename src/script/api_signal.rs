@@ -19,7 +19,6 @@ use crate::signal::window::Window;
 use rhai::{Dynamic, Engine, Map, INT};
 use std::sync::Arc;
 
-
 /// The script's spectrogram: the STFT and how its picture is drawn.
 #[derive(Clone)]
 pub struct Spectro {
