@@ -153,7 +153,8 @@ pub fn paper() -> Result<Gearbox, BuildError> {
 /// The paper's 1D model of `pair` (its eq. 3) at the constant pinion torque `torque` (N·m):
 /// I1 = I2 = [`PAPER_ROTOR_INERTIA`], the pair's base radii and backlash, the mesh stiffness
 /// k(φ) of the loaded tooth contact analysis at `torque` (64 positions per mesh period) as a
-/// parametric excitation, its STE kept for an STE excitation, mesh damping ζ = 0.05.
+/// parametric excitation, mesh damping ζ = 0.05. For the STE excitation set `excitation` and
+/// `ste` (the same analysis's `to_table()?.ste`).
 pub fn paper_oned(pair: &Pair, torque: f64) -> Result<OnedModel, StiffnessError> {
     let ste = crate::stiffness::ste(
         pair,
@@ -172,7 +173,7 @@ pub fn paper_oned(pair: &Pair, torque: f64) -> Result<OnedModel, StiffnessError>
         stiffness: MeshStiffness::Table(table.k),
         back_stiffness: None,
         excitation: Excitation::Parametric,
-        ste: Some(table.ste),
+        ste: None,
         damping: Damping::Ratio(0.05),
         backlash: pair.backlash,
         torque: TorqueProfile::Constant(torque),
