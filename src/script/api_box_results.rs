@@ -30,8 +30,8 @@ pub struct Static {
     pub results: Arc<StaticResults>,
     /// The system it belongs to.
     pub system: Arc<System>,
-    /// Mesh names in model order.
-    pub meshes: Vec<String>,
+    /// The gearbox it was solved for (to find a pair's mesh).
+    pub gearbox: Arc<crate::model::Gearbox>,
 }
 
 const DOFS: [&str; 6] = ["ux", "uy", "uz", "theta_x", "theta_y", "theta_z"];
@@ -68,22 +68,6 @@ fn along(sys: &System, shaft: usize, dof: usize, q: &[f64], name: &str, unit: &s
     let x = nodes.iter().map(|&nd| sys.nodes[nd].position).collect();
     let y = nodes.iter().map(|&nd| q[sys.dof(nd, dof)]).collect();
     Series::new(name, unit, "axial position", "m", x, y).expect("one value per node")
-}
-
-fn mesh_index(names: &[String], pair: &Pair) -> RResult<usize> {
-    let want = format!("{}/{}", pair.pinion.spec.name, pair.wheel.spec.name);
-    names
-        .iter()
-        .position(|n| *n == want || n.starts_with(&want))
-        .map_or_else(
-            || {
-                fail(format!(
-                    "mesh `{want}` is not connected in this gearbox; meshes: {}",
-                    names.join(", ")
-                ))
-            },
-            Ok,
-        )
 }
 
 fn modes_summary(m: &Modes) -> String {
@@ -143,7 +127,7 @@ pub fn solve_static(b: &Gearbox, torque: Option<f64>) -> RResult<Static> {
     let r = b.statics_of(&sys, torque).map_err(engine_err)?;
     Ok(Static {
         results: Arc::new(r),
-        meshes: sys.meshes.iter().map(|m| m.name.clone()).collect(),
+        gearbox: Arc::new(b.0.clone()),
         system: sys,
     })
 }
@@ -338,14 +322,14 @@ fn register_statics(engine: &mut Engine) {
     );
     def(engine, "misalignment", &["s: &mut static_solution", "pair: mesh", "number"],
         "Mesh misalignment f in the plane of action (m): flank separation across the face, the `misalignment` input of pair.ste.",
-        |s: &mut Static, p: Pair| -> RResult<f64> { Ok(s.results.meshes[mesh_index(&s.meshes, &p)?].misalignment) });
+        |s: &mut Static, p: Pair| -> RResult<f64> { Ok(s.results.meshes[s.gearbox.mesh_of(&p).map_err(engine_err)?].misalignment) });
     def(
         engine,
         "mesh_force",
         &["s: &mut static_solution", "pair: mesh", "number"],
         "Static normal mesh force (N).",
         |s: &mut Static, p: Pair| -> RResult<f64> {
-            Ok(s.results.meshes[mesh_index(&s.meshes, &p)?].force)
+            Ok(s.results.meshes[s.gearbox.mesh_of(&p).map_err(engine_err)?].force)
         },
     );
     def(engine, "deflection", &["s: &mut static_solution", "shaft: string", "dof: string", "series"],
