@@ -133,12 +133,7 @@ pub fn paper_gearbox(pair: &Pair, o: &PaperOptions) -> Result<Gearbox, BuildErro
     }
     b.connect(pair, ConnectOptions::default())?;
     b.add_torque("input", 0.0, o.torque);
-    b.add_brake(BrakeSpec {
-        shaft: "output".into(),
-        position: o.span,
-        stiffness: None,
-        damping: 0.0,
-    });
+    b.add_brake(BrakeSpec::rigid("output", o.span));
     Ok(b)
 }
 

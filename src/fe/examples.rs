@@ -105,17 +105,8 @@ pub fn fixture_gearbox(element_length: f64) -> GearboxSpec {
         ],
         bearings,
         meshes: vec![mesh],
-        torques: vec![TorqueInput {
-            shaft: "input".into(),
-            position: 0.0,
-            torque: 100.0,
-        }],
-        brakes: vec![BrakeSpec {
-            shaft: "output".into(),
-            position: 0.12,
-            stiffness: None,
-            damping: 0.0,
-        }],
+        torques: vec![TorqueInput::new("input", 0.0, 100.0)],
+        brakes: vec![BrakeSpec::rigid("output", 0.12)],
         ..Default::default()
     }
 }
@@ -162,17 +153,8 @@ pub fn fixture_two_stage(element_length: f64) -> GearboxSpec {
         ],
         bearings,
         meshes: vec![m1, m2],
-        torques: vec![TorqueInput {
-            shaft: "input".into(),
-            position: 0.0,
-            torque: 100.0,
-        }],
-        brakes: vec![BrakeSpec {
-            shaft: "output".into(),
-            position: 0.12,
-            stiffness: None,
-            damping: 0.0,
-        }],
+        torques: vec![TorqueInput::new("input", 0.0, 100.0)],
+        brakes: vec![BrakeSpec::rigid("output", 0.12)],
         ..Default::default()
     }
 }

@@ -322,11 +322,7 @@ fn inertia_relief_with_a_load_inertia() {
     let (mut spec, i1, i2) = rigid_pair(0.0);
     let m = spec.meshes[0].clone();
     let ratio = m.base_radius2 / m.base_radius1;
-    spec.torques = vec![TorqueInput {
-        shaft: "input".into(),
-        position: 0.0,
-        torque: 50.0,
-    }];
+    spec.torques = vec![TorqueInput::new("input", 0.0, 50.0)];
     // balanced: the wheel turns −z, so a load torque +T r_b2/r_b1 holds the train; F = T/r_b1
     spec.loads[0].torque = 50.0 * ratio;
     let sys = assemble(&spec).unwrap();

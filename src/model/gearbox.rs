@@ -262,6 +262,17 @@ pub struct TorqueInput {
     pub torque: f64,
 }
 
+impl TorqueInput {
+    /// A torque `torque` (N·m) about +z at `position` (m) on `shaft`.
+    pub fn new(shaft: &str, position: f64, torque: f64) -> Self {
+        TorqueInput {
+            shaft: shaft.into(),
+            position,
+            torque,
+        }
+    }
+}
+
 /// A torsional brake: θz of a node tied to ground.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BrakeSpec {
@@ -275,6 +286,18 @@ pub struct BrakeSpec {
     /// Torsional damping (N·m·s/rad).
     #[serde(default)]
     pub damping: f64,
+}
+
+impl BrakeSpec {
+    /// A rigid, undamped brake at `position` (m) on `shaft`.
+    pub fn rigid(shaft: &str, position: f64) -> Self {
+        BrakeSpec {
+            shaft: shaft.into(),
+            position,
+            stiffness: None,
+            damping: 0.0,
+        }
+    }
 }
 
 /// A load inertia with an optional load torque; the train it sits on may roll freely.

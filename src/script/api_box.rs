@@ -298,12 +298,7 @@ fn register_loads(engine: &mut Engine) {
         &["box: &mut gearbox", "shaft: string", "at: number", "()"],
         "A rigid torsional brake (θz held) at `at` (m) on a shaft: it reacts the torque.",
         |b: &mut Gearbox, shaft: &str, pos: Dynamic| -> RResult<()> {
-            b.add_brake(BrakeSpec {
-                shaft: shaft.into(),
-                position: n(&pos, "brake: at")?,
-                stiffness: None,
-                damping: 0.0,
-            });
+            b.add_brake(BrakeSpec::rigid(shaft, n(&pos, "brake: at")?));
             Ok(())
         },
     );

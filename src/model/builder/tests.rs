@@ -54,12 +54,7 @@ fn two_stage() -> (Gearbox, Pair, Pair) {
     };
     b.connect(&s2, opts).unwrap();
     b.add_torque("input", 0.0, 100.0);
-    b.add_brake(BrakeSpec {
-        shaft: "output".into(),
-        position: 0.12,
-        stiffness: None,
-        damping: 0.0,
-    });
+    b.add_brake(BrakeSpec::rigid("output", 0.12));
     (b, s1, s2)
 }
 

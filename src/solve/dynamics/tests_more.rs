@@ -185,17 +185,8 @@ fn train_spec() -> GearboxSpec {
             mesh("s1", "p1", "w1", 28.0, 53.0, 0.0, 1.0),
             mesh("s2", "p2", "w2", 20.0, 41.0, 90.0 * DEG, -1.0),
         ],
-        torques: vec![TorqueInput {
-            shaft: "input".into(),
-            position: 0.0,
-            torque: 100.0,
-        }],
-        brakes: vec![BrakeSpec {
-            shaft: "output".into(),
-            position: 0.12,
-            stiffness: None,
-            damping: 0.0,
-        }],
+        torques: vec![TorqueInput::new("input", 0.0, 100.0)],
+        brakes: vec![BrakeSpec::rigid("output", 0.12)],
         ..GearboxSpec::default()
     }
 }
