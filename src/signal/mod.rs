@@ -213,13 +213,7 @@ fn bench_runup() -> &'static Option<(Series, Series)> {
                 (28.0 * th).sin() + 0.3 * (56.0 * th).sin()
             })
             .collect();
-        let speed = Series::time(
-            "speed",
-            "rad/s",
-            t.clone(),
-            t.iter().map(|t| w0 + a * t).collect(),
-        )
-        .ok()?;
+        let speed = crate::signal::synth::linear_speed(t.clone(), w0, a);
         Some((Series::time("probe", "N", t, y).ok()?, speed))
     })
 }

@@ -312,13 +312,7 @@ mod tests {
                     + 3.0
             })
             .collect();
-        let speed = Series::time(
-            "speed",
-            "rad/s",
-            t.clone(),
-            t.iter().map(|t| w0 + a * t).collect(),
-        )
-        .unwrap();
+        let speed = crate::signal::synth::linear_speed(t.clone(), w0, a);
         (Series::time("force", "N", t, y).unwrap(), speed, amp28)
     }
 

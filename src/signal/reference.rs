@@ -165,13 +165,7 @@ mod tests {
         // Trapezoid integration of a linear speed is exact; interpolation of it too.
         let t: Vec<f64> = (0..1001).map(|i| i as f64 * 1e-3).collect();
         let (w0, a) = (100.0, 50.0);
-        let speed = Series::time(
-            "speed",
-            "rad/s",
-            t.clone(),
-            t.iter().map(|t| w0 + a * t).collect(),
-        )
-        .unwrap();
+        let speed = crate::signal::synth::linear_speed(t.clone(), w0, a);
         let sig = Series::time("x", "m", t.clone(), vec![0.0; t.len()]).unwrap();
         let th = shaft_angle(&sig, Reference::Speed(&speed)).unwrap();
         for (ti, thi) in t.iter().zip(&th) {

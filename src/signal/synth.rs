@@ -19,6 +19,13 @@ pub struct OrderComponent {
     pub phase: f64,
 }
 
+/// A constant-acceleration speed ω(t) = ω0 + a·t (rad/s) sampled at the times `t` (s): the
+/// speed reference of a linear run-up.
+pub fn linear_speed(t: Vec<f64>, w0: f64, a: f64) -> Series {
+    let w = t.iter().map(|t| w0 + a * t).collect();
+    Series::time("speed", "rad/s", t, w).expect("one speed per time")
+}
+
 /// offset + Σ a_k sin(k θ(t) + φ_k), sampled at `sample_rate` (Hz) over the time span of
 /// `speed` (rad/s over s), θ the shaft angle integrated from the speed.
 pub fn order_signal(

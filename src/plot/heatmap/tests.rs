@@ -36,13 +36,7 @@ fn runup_sg() -> crate::signal::stft::Spectrogram {
         (28.0 * th).sin() + 0.3 * (56.0 * th).sin()
     });
     let s = Series::time("mesh force", "N", t.clone(), y.collect()).unwrap();
-    let speed = Series::time(
-        "speed",
-        "rad/s",
-        t.clone(),
-        t.iter().map(|t| w0 + a * t).collect(),
-    )
-    .unwrap();
+    let speed = crate::signal::synth::linear_speed(t.clone(), w0, a);
     let params = SpectrogramParams {
         length: FrameLength::Samples(1024),
         db_reference: Some(1.0),
@@ -378,13 +372,7 @@ fn order_map_renders_over_speed_and_order() {
         .map(|&t| (10.0 * (w0 * t + 0.5 * a * t * t)).sin())
         .collect();
     let s = Series::time("probe", "m", t.clone(), y).unwrap();
-    let speed = Series::time(
-        "speed",
-        "rad/s",
-        t.clone(),
-        t.iter().map(|t| w0 + a * t).collect(),
-    )
-    .unwrap();
+    let speed = crate::signal::synth::linear_speed(t.clone(), w0, a);
     let params = OrderParams {
         revolutions: 4,
         max_order: Some(20.0),

@@ -126,13 +126,7 @@ fn speed_axis_and_order_lines_follow_the_runup() {
         .map(|&t| (20.0 * (w0 * t + 0.5 * a * t * t)).sin())
         .collect();
     let s = Series::time("probe", "m", t.clone(), y).unwrap();
-    let speed = Series::time(
-        "speed",
-        "rad/s",
-        t.clone(),
-        t.iter().map(|t| w0 + a * t).collect(),
-    )
-    .unwrap();
+    let speed = crate::signal::synth::linear_speed(t.clone(), w0, a);
     let sg = spectrogram(
         &s,
         &SpectrogramParams {
