@@ -161,70 +161,44 @@ fn bad_inputs_are_refused_with_their_values() {
         speed: 1000.0 * RPM,
         duration: 0.01,
     };
-    let e = simulate(
-        &sys,
-        &sweep,
-        &DynamicsParams {
+    // each run must fail with a message that contains the given text
+    let refused = |params: DynamicsParams, text: &str| {
+        let e = simulate(&sys, &sweep, &params, &Control::none()).unwrap_err();
+        assert!(e.to_string().contains(text), "{e}");
+    };
+    refused(
+        DynamicsParams {
             steps_per_mesh: 0.5,
             ..DynamicsParams::default()
         },
-        &Control::none(),
-    )
-    .unwrap_err();
-    assert!(
-        e.to_string()
-            .contains("`steps_per_mesh` 0.5 is outside the allowed range 1–100000"),
-        "{e}"
+        "`steps_per_mesh` 0.5 is outside the allowed range 1–100000",
     );
     let law = MeshLaw {
         stiffness: Some(MeshStiffness::Constant(-1.0)),
         ..MeshLaw::default()
     };
-    let e = simulate(
-        &sys,
-        &sweep,
-        &DynamicsParams {
+    refused(
+        DynamicsParams {
             meshes: vec![law],
             ..DynamicsParams::default()
         },
-        &Control::none(),
-    )
-    .unwrap_err();
-    assert!(
-        e.to_string().contains("mesh `pair`: stiffness -1 N/m"),
-        "{e}"
+        "mesh `pair`: stiffness -1 N/m",
     );
     let p = vec![Probe::node("shaft9", 0.0, Dof::Ux)];
-    let e = simulate(
-        &sys,
-        &sweep,
-        &DynamicsParams {
+    refused(
+        DynamicsParams {
             probes: p,
             ..DynamicsParams::default()
         },
-        &Control::none(),
-    )
-    .unwrap_err();
-    assert!(
-        e.to_string()
-            .contains("there is no shaft `shaft9`; the shafts are `input`, `output`"),
-        "{e}"
+        "there is no shaft `shaft9`; the shafts are `input`, `output`",
     );
     let p = vec![Probe::node("input", 0.5, Dof::Ux)];
-    let e = simulate(
-        &sys,
-        &sweep,
-        &DynamicsParams {
+    refused(
+        DynamicsParams {
             probes: p,
             ..DynamicsParams::default()
         },
-        &Control::none(),
-    )
-    .unwrap_err();
-    assert!(
-        e.to_string()
-            .contains("position 0.5 m on shaft `input` is outside 0–0.12 m"),
-        "{e}"
+        "position 0.5 m on shaft `input` is outside 0–0.12 m",
     );
     let r = simulate(
         &sys,
