@@ -116,7 +116,7 @@ fn register_box_campbell(engine: &mut Engine) {
             let arr = |v: &[f64]| -> Dynamic { Dynamic::from_array(v.iter().map(|x| Dynamic::from_float(*x)).collect()) };
             map.insert("speeds".into(), arr(&c.speeds));
             map.insert("frequencies".into(), Dynamic::from_array(c.frequencies.iter().map(|f| arr(f)).collect()));
-            map.insert("labels".into(), Dynamic::from_array(labels.into_iter().take(c.frequencies.len()).map(Dynamic::from).collect()));
+            map.insert("labels".into(), Dynamic::from_array(labels.into_iter().map(Dynamic::from).collect()));
             map.insert("orders".into(), arr(&c.distinct_orders()));
             for k in ["f_max", "title", "width", "height"] {
                 if let Some(v) = o.get(k) {
