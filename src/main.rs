@@ -69,7 +69,7 @@ enum Command {
         #[command(flatten)]
         guard: script::sandbox::SandboxArgs,
     },
-    /// Time the engine's benchmark cases and print medians beside their targets.
+    /// Time the engine's benchmark cases against references in the same run (ratios, medians).
     Bench {
         /// Only cases whose name contains this text.
         filter: Option<String>,
@@ -79,9 +79,13 @@ enum Command {
         /// Also write the figures as JSON to this file.
         #[arg(long, value_name = "FILE")]
         json: Option<PathBuf>,
-        /// List the cases with their targets instead of timing them.
+        /// List the cases with their references and targets instead of timing them.
         #[arg(long)]
         list: bool,
+        /// Another `geardyn` binary (the previous release) whose run of each case is timed
+        /// interleaved with this one's, as one more reference.
+        #[arg(long, value_name = "BINARY")]
+        baseline: Option<PathBuf>,
     },
     /// Run as a Jupyter kernel (started by Jupyter), or install its kernelspec.
     #[cfg(feature = "kernel")]
@@ -218,8 +222,14 @@ fn real_main() -> i32 {
             filter,
             repeats,
             json,
+            baseline,
             ..
-        }) => bench(filter.as_deref(), repeats, json.as_deref()),
+        }) => bench(
+            filter.as_deref(),
+            repeats,
+            json.as_deref(),
+            baseline.as_deref(),
+        ),
         #[cfg(feature = "kernel")]
         Some(Command::Kernel(args)) => kernel_cli::kernel(args),
         #[cfg(feature = "kernel")]
@@ -229,48 +239,183 @@ fn real_main() -> i32 {
 }
 
 fn bench_list() -> i32 {
-    println!("{:<28} {:>9}  what", "case", "target s");
+    let claims = geardyn::bench::comparisons();
+    println!(
+        "{:<36} {:<36} {:<16}  what",
+        "case", "reference (same run)", "target"
+    );
     for c in geardyn::bench::all_cases() {
-        let target = c
-            .target
-            .map(|t| format!("{t:.3}"))
-            .unwrap_or_else(|| "-".into());
-        println!("{:<28} {:>9}  {}", c.name, target, c.what);
+        let mine: Vec<_> = claims.iter().filter(|k| k.case == c.name).collect();
+        let abs = c.target.map(|t| format!("< {t:.3} s here"));
+        if mine.is_empty() {
+            println!(
+                "{:<36} {:<36} {:<16}  {}",
+                c.name,
+                "-",
+                abs.clone().unwrap_or_else(|| "-".into()),
+                c.what
+            );
+        }
+        for k in mine {
+            let target = k
+                .target
+                .map(|t| t.describe())
+                .or(abs.clone())
+                .unwrap_or_else(|| "-".into());
+            println!(
+                "{:<36} {:<36} {:<16}  {} ({})",
+                c.name,
+                k.reference.label(),
+                target,
+                c.what,
+                k.claim
+            );
+        }
     }
     0
 }
 
-fn bench(filter: Option<&str>, repeats: usize, json: Option<&Path>) -> i32 {
-    let cases: Vec<_> = geardyn::bench::all_cases()
-        .into_iter()
+fn bench(
+    filter: Option<&str>,
+    repeats: usize,
+    json: Option<&Path>,
+    baseline: Option<&Path>,
+) -> i32 {
+    use geardyn::bench::{self as b, Reference};
+    let all = b::all_cases();
+    let claims = b::comparisons();
+    let cases: Vec<_> = all
+        .iter()
         .filter(|c| filter.is_none_or(|f| c.name.contains(f)))
         .collect();
     if cases.is_empty() {
-        eprintln!("error: no benchmark case matches; run `geardyn bench` to list them all");
+        eprintln!("error: no benchmark case matches; run `geardyn bench --list` to list them all");
         return 1;
     }
+    if let Some(bin) = baseline {
+        if !bin.is_file() {
+            eprintln!(
+                "error: the baseline binary {} does not exist",
+                bin.display()
+            );
+            return 2;
+        }
+    }
     println!(
-        "{:<28} {:>10} {:>10} {:>10} {:>9}  note",
-        "case", "median s", "min s", "max s", "target s"
+        "machine: {}; load average {} (1, 5, 15 min) before",
+        b::machine(),
+        b::load()
+    );
+    println!(
+        "ratio = case time / reference time, median of {repeats} interleaved pairs [min–max]; times are on this machine only"
+    );
+    println!(
+        "{:<36} {:<36} {:>22} {:<16} {:>5} {:>10}  note",
+        "case", "reference", "ratio [min–max]", "target", "met", "case s"
     );
     let mut reports = Vec::new();
-    for case in &cases {
-        let r = geardyn::bench::measure(case, repeats);
-        let target = r
-            .target
-            .map(|t| format!("{t:.3}"))
-            .unwrap_or_else(|| "-".into());
-        let verdict = match r.target {
-            Some(t) if r.median <= t => " ok",
-            Some(_) => " SLOW",
-            None => "",
+    let row = |r: &b::Report, what: &str, label: &str, in_note: Option<b::Target>| {
+        let (reference, ratio, target, met) = match &r.ratio {
+            Some(q) => (
+                q.reference.clone(),
+                format!(
+                    "{:.3} [{:.3}–{:.3}]",
+                    q.ratio.median, q.ratio.min, q.ratio.max
+                ),
+                q.target.map(|t| t.describe()).unwrap_or_else(|| "-".into()),
+                match q.met {
+                    Some(true) => "yes",
+                    Some(false) => "NO",
+                    None => "-",
+                },
+            ),
+            None if in_note.is_some() => (
+                label.to_string(),
+                "(in the note)".to_string(),
+                in_note.map(|t| t.describe()).unwrap_or_default(),
+                "note",
+            ),
+            None => (
+                label.to_string(),
+                "-".to_string(),
+                r.target
+                    .map(|t| format!("< {t:.3} s here"))
+                    .unwrap_or_else(|| "-".into()),
+                match r.target {
+                    Some(t) if r.median <= t => "yes",
+                    Some(_) => "NO",
+                    None => "-",
+                },
+            ),
         };
         println!(
-            "{:<28} {:>10.4} {:>10.4} {:>10.4} {:>9}{verdict}  {} — {}",
-            r.name, r.median, r.min, r.max, target, case.what, r.note
+            "{:<36} {:<36} {:>22} {:<16} {:>5} {:>10.4}  {what} — {}",
+            r.name, reference, ratio, target, met, r.median, r.note
         );
-        reports.push(r);
+        if let Some(q) = &r.ratio {
+            if !q.reference_note.is_empty() {
+                println!(
+                    "{:<36} reference {:.4} s: {}",
+                    "", q.reference_time.median, q.reference_note
+                );
+            }
+        }
+    };
+    for case in &cases {
+        let mut measured = false;
+        for k in claims.iter().filter(|k| k.case == case.name) {
+            let r = match k.reference {
+                Reference::Case(name) => {
+                    let Some(rc) = all.iter().find(|c| c.name == name) else {
+                        eprintln!(
+                            "error: the reference `{name}` of `{}` is not a case",
+                            case.name
+                        );
+                        return 1;
+                    };
+                    b::measure_against(
+                        case,
+                        &|| b::time_case(rc),
+                        name.to_string(),
+                        k.target,
+                        repeats,
+                        true,
+                    )
+                }
+                Reference::InNote(_) => b::measure(case, repeats),
+            };
+            let in_note = match k.reference {
+                Reference::InNote(_) => k.target,
+                Reference::Case(_) => None,
+            };
+            row(&r, case.what, &k.reference.label(), in_note);
+            reports.push(r);
+            measured = true;
+        }
+        if let Some(bin) = baseline {
+            let reference = || match b::baseline_run(bin, case.name) {
+                Ok(v) => v,
+                Err(e) => (f64::NAN, format!("error: {e}")),
+            };
+            let r = b::measure_against(
+                case,
+                &reference,
+                format!("baseline {}", bin.display()),
+                None,
+                repeats,
+                false,
+            );
+            row(&r, case.what, "", None);
+            reports.push(r);
+            measured = true;
+        }
+        if !measured {
+            let r = b::measure(case, repeats);
+            row(&r, case.what, "-", None);
+            reports.push(r);
+        }
     }
+    println!("load average {} (1, 5, 15 min) after", b::load());
     if let Some(path) = json {
         let text = serde_json::to_string_pretty(&reports).unwrap_or_default();
         if let Err(e) = geardyn::export::write_atomic(path, text.as_bytes()) {

@@ -294,6 +294,84 @@ impl SpeedClock {
     }
 }
 
+/// One piece of a [`SpeedClock`]'s profile with its constants: `(θ, ω)` at any time in
+/// `[lo, hi)` by the clock's own formula, so a step loop can keep it in registers and ask the
+/// clock again only where the piece ends.
+#[derive(Clone, Copy, Debug)]
+pub struct ClockPiece {
+    /// First time the piece holds (s).
+    pub lo: f64,
+    /// Time from which it no longer holds (s).
+    pub hi: f64,
+    t0: f64,
+    theta0: f64,
+    w0: f64,
+    alpha: f64,
+}
+
+impl ClockPiece {
+    /// True when the piece holds at `t` (s).
+    #[inline(always)]
+    pub fn holds(&self, t: f64) -> bool {
+        self.lo <= t && t < self.hi
+    }
+
+    /// `(θ1 (rad), ω1 (rad/s))` at `t` (s): bit for bit [`SpeedClock::at`] where the piece holds.
+    #[inline(always)]
+    pub fn at(&self, t: f64) -> (f64, f64) {
+        let dt = t - self.t0;
+        (
+            self.theta0 + self.w0 * dt + 0.5 * self.alpha * dt * dt,
+            self.w0 + self.alpha * dt,
+        )
+    }
+}
+
+impl SpeedClock {
+    /// The piece of the profile that [`SpeedClock::at`] evaluates at `t` (s). Before the first
+    /// knot and after the last the speed is constant (α = 0, which adds exact zeros).
+    pub fn piece(&self, t: f64) -> ClockPiece {
+        let n = self.t.len();
+        let constant = |i: usize, lo: f64, hi: f64| ClockPiece {
+            lo,
+            hi,
+            t0: self.t[i],
+            theta0: self.theta[i],
+            w0: self.w[i],
+            alpha: 0.0,
+        };
+        if n == 0 {
+            return ClockPiece {
+                lo: f64::NEG_INFINITY,
+                hi: f64::INFINITY,
+                t0: 0.0,
+                theta0: 0.0,
+                w0: 0.0,
+                alpha: 0.0,
+            };
+        }
+        if n == 1 {
+            return constant(0, f64::NEG_INFINITY, f64::INFINITY);
+        }
+        if t <= self.t[0] {
+            return constant(0, f64::NEG_INFINITY, self.t[0]);
+        }
+        if t >= self.t[n - 1] {
+            return constant(n - 1, self.t[n - 1], f64::INFINITY);
+        }
+        // The segment [t_i, t_{i+1}) holding t (the cursor of `at` lands on the same one).
+        let i = (self.t.partition_point(|&x| x <= t) - 1).min(n - 2);
+        ClockPiece {
+            lo: self.t[i],
+            hi: self.t[i + 1],
+            t0: self.t[i],
+            theta0: self.theta[i],
+            w0: self.w[i],
+            alpha: (self.w[i + 1] - self.w[i]) / (self.t[i + 1] - self.t[i]),
+        }
+    }
+}
+
 /// Input torque over time (N·m), positive about +z on the pinion.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]

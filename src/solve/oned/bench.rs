@@ -2,6 +2,7 @@
 //! plain RK4 reference integrator of the same equation (same step, same tables) that gives the
 //! benchmark figure a reference and the tests an independent integrator.
 
+use super::floor::floor_runup;
 use super::newmark::{mesh_law, plan, static_deflection};
 use super::prepare::Mesh;
 use super::{simulate, OnedError, OnedModel, OnedParams, Record};
@@ -10,10 +11,57 @@ use crate::sweep::{SpeedClock, SpeedProfile};
 use std::f64::consts::PI;
 
 /// The 1D model of the crate's paper example (`crate::examples::paper_oned`: the LTCA mesh
-/// stiffness of the paper pair at 100 N·m, I1 = I2 = 0.0115 kg·m², ζ = 0.05, no backlash).
-fn paper_model() -> Result<OnedModel, String> {
-    let pair = crate::examples::paper_pair(0.0).map_err(|e| e.to_string())?;
-    crate::examples::paper_oned(&pair, 100.0).map_err(|e| e.to_string())
+/// stiffness of the paper pair at 100 N·m, I1 = I2 = 0.0115 kg·m², ζ = 0.05, no backlash),
+/// built once per process so that a case times the run only.
+fn paper_model() -> Result<&'static OnedModel, String> {
+    static MODEL: std::sync::OnceLock<Result<OnedModel, String>> = std::sync::OnceLock::new();
+    MODEL
+        .get_or_init(|| {
+            let pair = crate::examples::paper_pair(0.0).map_err(|e| e.to_string())?;
+            crate::examples::paper_oned(&pair, 100.0).map_err(|e| e.to_string())
+        })
+        .as_ref()
+        .map_err(|e| e.clone())
+}
+
+/// The paper's 1D run-up (1000→15000 rpm in 10 s).
+pub(crate) fn paper_sweep() -> SpeedProfile {
+    SpeedProfile::Runup {
+        from: 1000.0 * crate::units::RPM,
+        to: 15000.0 * crate::units::RPM,
+        duration: 10.0,
+    }
+}
+
+/// A benchmark case running the floor loop ([`floor_runup`]) of the paper run-up at 32 steps
+/// per mesh period, recording the DTE and the total mesh force when `record`.
+fn floor_case(record: bool) -> crate::bench::Case {
+    crate::bench::Case {
+        name: if record {
+            "oned-floor-recording"
+        } else {
+            "oned-floor-summaries"
+        },
+        what: if record {
+            "reference: the paper's 1D run-up by the hand-written floor loop (same model, same step), recording force and DTE"
+        } else {
+            "reference: the paper's 1D run-up by the hand-written floor loop (same model, same step), recording nothing"
+        },
+        target: None,
+        run: Box::new(move || {
+            let t0 = std::time::Instant::now();
+            match paper_model().and_then(|m| floor_runup(m, &paper_sweep(), 32.0, record)) {
+                Ok(r) => format!(
+                    "{} steps, {:.1} M steps/s, {} samples, max force {:.3} N",
+                    r.steps,
+                    r.steps as f64 / t0.elapsed().as_secs_f64() / 1e6,
+                    r.force.len(),
+                    r.max_force
+                ),
+                Err(e) => format!("error: {e}"),
+            }
+        }),
+    }
 }
 
 /// The paper's case-2 1D models (`(secant, fdf)`): the pair with the flexible-shaft
@@ -226,6 +274,8 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
         },
         misaligned_case(false),
         misaligned_case(true),
+        floor_case(false),
+        floor_case(true),
     ]
 }
 

@@ -55,6 +55,7 @@
 mod bench;
 mod checks;
 mod fdf;
+mod floor;
 pub mod newmark;
 mod params;
 mod prepare;

@@ -91,11 +91,13 @@ pub(crate) struct State {
 impl State {
     /// Kinetic plus elastic energy ½mẋ² + V (J) with `b` the dead-zone half-width: V = ½f·h
     /// for the linear laws, the FDF potential otherwise.
+    #[inline(always)]
     pub(crate) fn energy(&self, m: f64, b: f64) -> f64 {
         0.5 * m * self.v * self.v + self.mesh_energy(b)
     }
 
     /// Elastic energy of the mesh (J).
+    #[inline(always)]
     pub(crate) fn mesh_energy(&self, b: f64) -> f64 {
         if self.fdf {
             self.v_mesh
@@ -170,6 +172,7 @@ struct Pred {
 
 impl Coef {
     /// The load's work by parts, the damping loss and the excitation's work (J) of `sums`.
+    #[inline(always)]
     pub(crate) fn audit(&self, sums: &Sums) -> (f64, f64, f64) {
         (
             sums.w_in,
@@ -397,6 +400,7 @@ impl Coef {
     }
 
     /// The tooth friction's work on the DTE in `sums` (J; THEORY.md §A.11).
+    #[inline(always)]
     pub(crate) fn friction_work(&self, sums: &Sums) -> f64 {
         sums.fric
     }
@@ -573,6 +577,32 @@ fn count_run(n_free: &mut usize, n_back: &mut usize, branch: i8, steps: usize) {
     }
 }
 
+/// Steps per block of the step loop (THEORY.md §E.1 is unchanged by it): the stepping pass
+/// of a block keeps only the recursion in registers and writes each step's outputs into a
+/// block buffer; a second pass over the buffer does the bookkeeping (force extremes, branch
+/// counts, energy swing, envelopes, recording), out of the recursion's dependency chain. It
+/// divides `POLL_MASK + 1`, so the checks and the stop poll fall on block ends at the same
+/// steps as before.
+const BLOCK: usize = 128;
+const _: () = assert!((POLL_MASK + 1) % BLOCK == 0);
+
+/// What the bookkeeping pass needs of one step.
+#[derive(Clone, Copy, Default)]
+struct StepRow {
+    /// Whole mesh cycles at the step (as a float: the envelope index).
+    cycle: f64,
+    w: f64,
+    phase: f64,
+    x: f64,
+    v: f64,
+    delta: f64,
+    elastic: f64,
+    total: f64,
+    /// The FDF potential (J), unused by the linear laws.
+    v_mesh: f64,
+    contact: i8,
+}
+
 /// Step from the initial state to the end of the run, a stop request or a divergence,
 /// recording into `rec` and `env` (no allocation: their buffers are preallocated).
 fn step_loop<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool>(
@@ -585,7 +615,8 @@ fn step_loop<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool
     let (n_steps, dt, every) = (p.run.planned_steps, p.run.step, p.run.every);
     let zf = mesh.teeth as f64 / (2.0 * PI);
     let inv_rb1 = 1.0 / mesh.r_b1;
-    let mut clock = SpeedClock::new(p.speed);
+    let clock = SpeedClock::new(p.speed);
+    let mut piece = clock.piece(dt);
     let torque_at = |t: f64| mesh.const_torque.unwrap_or_else(|| model.torque.torque(t));
     let tq_c = mesh.const_torque.unwrap_or(0.0); // read only when !VAR: the constant torque
     let mut st = p.st0;
@@ -608,82 +639,140 @@ fn step_loop<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool
     };
     let e0 = st.energy(m, b);
     let (mut e_max, mut e_min) = (e0, e0);
-    let mut last_cycle = u64::MAX;
+    let mut last_cycle = f64::NAN;
     let (mut beyond, mut f_elastic_max) = (0usize, 0.0f64);
     let (mut loss, mut input) = (0.0, 0.0);
-    for n in 1..=n_steps {
-        let t = n as f64 * dt;
-        let (theta, w, _) = clock.at(t);
-        let cycles = zf * theta;
-        let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
-        let phase = cycles - whole as f64;
-        let (tq, force) = if VAR {
-            let tq = torque_at(t);
-            (tq, tq * inv_rb1)
-        } else {
-            (tq_c, st.force)
-        };
-        let o = match (FDF, &mesh.fdf) {
-            (true, Some(fdf)) => {
-                let o = coef.step_fdf::<VAR>(mesh, fdf, &mut st, &mut sums, phase, tq, force);
-                if st.seg.abs() == fdf.top {
-                    beyond += 1;
-                    f_elastic_max = f_elastic_max.max(o.elastic.abs());
-                }
-                o
+    let (rec_on, fdf_state) = (p.any_series, st.fdf);
+    let mut block = [StepRow::default(); BLOCK];
+    let mut n0 = 1usize;
+    while n0 <= n_steps {
+        let n1 = (n0 + BLOCK - 1).min(n_steps);
+        let mut last = n1;
+        // The stepping pass: the recursion and what must see every step's state.
+        for (n, row) in (n0..=n1).zip(block.iter_mut()) {
+            let t = n as f64 * dt;
+            if !piece.holds(t) {
+                piece = clock.piece(t);
             }
-            _ => coef.step::<EXC, VAR, FRIC>(mesh, &mut st, &mut sums, phase, zf * w, tq, force),
-        };
-        if FRIC {
-            // The mesh power loss N·(ω1 + ω2)·L(φ) (§A.11; the factor applied at the end), on
-            // the drive flank only (N ≤ 0 elsewhere), and the input power T·ω1.
-            loss += o.elastic.max(0.0) * w * o.loss;
-            input += tq * w;
+            let (theta, w) = piece.at(t);
+            let cycles = zf * theta;
+            let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
+            let phase = cycles - whole as f64;
+            let (tq, force) = if VAR {
+                let tq = torque_at(t);
+                (tq, tq * inv_rb1)
+            } else {
+                (tq_c, st.force)
+            };
+            let o = match (FDF, &mesh.fdf) {
+                (true, Some(fdf)) => {
+                    let o = coef.step_fdf::<VAR>(mesh, fdf, &mut st, &mut sums, phase, tq, force);
+                    if st.seg.abs() == fdf.top {
+                        beyond += 1;
+                        f_elastic_max = f_elastic_max.max(o.elastic.abs());
+                    }
+                    o
+                }
+                _ => {
+                    coef.step::<EXC, VAR, FRIC>(mesh, &mut st, &mut sums, phase, zf * w, tq, force)
+                }
+            };
+            if FRIC {
+                // The mesh power loss N·(ω1 + ω2)·L(φ) (§A.11; the factor applied at the end), on
+                // the drive flank only (N ≤ 0 elsewhere), and the input power T·ω1.
+                loss += o.elastic.max(0.0) * w * o.loss;
+                input += tq * w;
+            }
+            // One comparison: false for NaN as for |δ| beyond the limit.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !(o.delta.abs() <= limit) {
+                divergence = Some(diverged(t, w, o.delta, limit));
+                last = n - 1;
+                break;
+            }
+            *row = StepRow {
+                cycle: whole as f64,
+                w,
+                phase,
+                x: st.x,
+                v: st.v,
+                delta: o.delta,
+                elastic: o.elastic,
+                total: o.total,
+                v_mesh: st.v_mesh,
+                contact: o.contact,
+            };
         }
-        // One comparison: false for NaN as for |δ| beyond the limit.
-        #[allow(clippy::neg_cmp_op_on_partial_ord)]
-        if !(o.delta.abs() <= limit) {
-            divergence = Some(diverged(t, w, o.delta, limit));
+        // The bookkeeping pass over the steps n0..=last.
+        for (n, r) in (n0..=last).zip(block.iter()) {
+            if r.cycle != last_cycle {
+                last_cycle = r.cycle;
+                let e = State {
+                    v: r.v,
+                    prev: Prev {
+                        r: r.delta,
+                        f: r.elastic,
+                        s: r.contact,
+                    },
+                    v_mesh: r.v_mesh,
+                    fdf: fdf_state,
+                    ..State::default()
+                }
+                .energy(m, b);
+                e_max = e_max.max(e);
+                e_min = e_min.min(e);
+            }
+            // `max`/`min` without their NaN handling: the force of a step that passed the
+            // divergence test is finite (finite δ and stiffness), and so is the initial one.
+            if r.total > fmax {
+                fmax = r.total;
+            }
+            if r.total < fmin {
+                fmin = r.total;
+            }
+            // Steps per branch counted by runs: a run ends (rarely) where the branch changes.
+            if r.contact != run_branch {
+                count_run(&mut n_free, &mut n_back, run_branch, n - run_start);
+                (run_branch, run_start) = (r.contact, n);
+            }
+            env.add(r.cycle, n as f64 * dt, r.w, r.total, r.delta, r.x);
+            if rec_on {
+                countdown -= 1;
+                if countdown == 0 {
+                    countdown = every;
+                    rec.push_parts(
+                        r.w,
+                        r.phase,
+                        r.x,
+                        r.v,
+                        &Out {
+                            delta: r.delta,
+                            elastic: r.elastic,
+                            total: r.total,
+                            contact: r.contact,
+                            loss: 0.0,
+                        },
+                    );
+                }
+            }
+        }
+        taken = last;
+        if divergence.is_some() {
             break;
         }
-        taken = n;
-        if whole != last_cycle {
-            last_cycle = whole;
-            let e = st.energy(m, b);
-            e_max = e_max.max(e);
-            e_min = e_min.min(e);
-        }
-        // `max`/`min` without their NaN handling: the force of a step that passed the
-        // divergence test is finite (finite δ and stiffness), and so is the initial one.
-        if o.total > fmax {
-            fmax = o.total;
-        }
-        if o.total < fmin {
-            fmin = o.total;
-        }
-        // Steps per branch counted by runs: a run ends (rarely) where the branch changes.
-        if o.contact != run_branch {
-            count_run(&mut n_free, &mut n_back, run_branch, n - run_start);
-            (run_branch, run_start) = (o.contact, n);
-        }
-        env.add(whole as f64, t, w, o.total, o.delta, st.x);
-        countdown -= 1;
-        if countdown == 0 {
-            countdown = every;
-            rec.push(w, phase, &st, &o);
-        }
-        if n & POLL_MASK == 0 {
+        if n1 & POLL_MASK == 0 {
             let (w_in, diss, exc) = coef.audit(&sums);
             (ledger.w_in, ledger.diss, ledger.exc) = (w_in + st.force * st.x, diss, exc);
             ledger.fric = coef.friction_work(&sums);
             ledger.track(e_max);
             ledger.track(e_min);
             ledger.check(st.energy(m, b));
-            if poll(control, WHAT, n, n_steps) {
+            if poll(control, WHAT, n1, n_steps) {
                 stopped = true;
                 break;
             }
         }
+        n0 = n1 + 1;
     }
     (ledger.w_in, ledger.diss, ledger.exc) = coef.audit(&sums);
     ledger.fric = coef.friction_work(&sums);

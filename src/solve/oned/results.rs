@@ -351,6 +351,13 @@ impl Rec {
 
     #[inline(always)]
     pub(crate) fn push(&mut self, w: f64, phase: f64, st: &State, o: &Out) {
+        self.push_parts(w, phase, st.x, st.v, o);
+    }
+
+    /// Record a step at speed `w` (rad/s), phase `phase` with DTE `x` (m), its velocity `v`
+    /// (m/s) and the step's output `o`.
+    #[inline(always)]
+    pub(crate) fn push_parts(&mut self, w: f64, phase: f64, x: f64, v: f64, o: &Out) {
         let f = &self.flags;
         if f.speed {
             self.speed.push(w);
@@ -359,10 +366,10 @@ impl Rec {
             self.phase.push(phase);
         }
         if f.dte {
-            self.dte.push(st.x);
+            self.dte.push(x);
         }
         if f.dte_velocity {
-            self.dte_velocity.push(st.v);
+            self.dte_velocity.push(v);
         }
         if f.deflection {
             self.deflection.push(o.delta);
