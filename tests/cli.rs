@@ -153,3 +153,65 @@ fn every_registered_function_has_a_doc_line() {
         );
     }
 }
+
+#[test]
+fn bench_lists_each_case_with_its_same_run_reference() {
+    let o = geardyn(&["bench", "--list"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    // The issue-19 claims: the engine's 1D loop against the hand-written floor loop.
+    let line = |case: &str, reference: &str| {
+        out.lines()
+            .find(|l| l.starts_with(case) && l.contains(reference))
+            .unwrap_or_else(|| panic!("no `{case}` against `{reference}`:\n{out}"))
+            .to_string()
+    };
+    assert!(line("oned-runup-paper-summaries ", "oned-floor-summaries").contains("speed ≥ 85 %"));
+    assert!(line("oned-runup-paper ", "oned-floor-recording").contains("speed ≥ 75 %"));
+    assert!(line(
+        "oned-runup-paper-misaligned-fdf ",
+        "oned-runup-paper-misaligned-secant"
+    )
+    .contains("time ≤ 1.50×"));
+}
+
+#[test]
+fn a_bench_case_prints_its_ratio_the_machine_and_the_load() {
+    // One repeat of the 1D run-up without recording against the floor loop (well under a
+    // second of work); what it prints, not how fast it is.
+    let json = common::scratch("cli-bench").join("bench.json");
+    let o = geardyn(&[
+        "bench",
+        "oned-runup-paper-summaries",
+        "--repeats",
+        "1",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(out.starts_with("machine: "), "{out}");
+    assert!(out.contains("cores; load average "), "{out}");
+    assert!(out.contains(" after"), "{out}");
+    let row = out
+        .lines()
+        .find(|l| l.starts_with("oned-runup-paper-summaries"))
+        .unwrap_or_else(|| panic!("no row:\n{out}"));
+    let ratio: f64 = row.split_whitespace().nth(2).unwrap().parse().unwrap();
+    assert!(ratio.is_finite() && ratio > 0.0, "{row}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let r = &v[0]["ratio"];
+    assert_eq!(r["reference"], "oned-floor-summaries");
+    assert!((r["ratio"]["median"].as_f64().unwrap() - ratio).abs() <= 5e-4 * ratio);
+    // Without a comparison a case is timed alone, and a missing baseline binary is refused.
+    let o = geardyn(&["bench", "nothing-is-called-this"]);
+    assert_eq!(o.status.code(), Some(1));
+    let o = geardyn(&[
+        "bench",
+        "oned-floor-summaries",
+        "--baseline",
+        "/nonexistent/geardyn",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
+}

@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 /// The 1D model of the crate's paper example (`crate::examples::paper_oned`: the LTCA mesh
 /// stiffness of the paper pair at 100 N·m, I1 = I2 = 0.0115 kg·m², ζ = 0.05, no backlash),
 /// built once per process so that a case times the run only.
-fn paper_model() -> Result<&'static OnedModel, String> {
+pub(super) fn paper_model() -> Result<&'static OnedModel, String> {
     static MODEL: std::sync::OnceLock<Result<OnedModel, String>> = std::sync::OnceLock::new();
     MODEL
         .get_or_init(|| {
@@ -52,11 +52,13 @@ fn floor_case(record: bool) -> crate::bench::Case {
             let t0 = std::time::Instant::now();
             match paper_model().and_then(|m| floor_runup(m, &paper_sweep(), 32.0, record)) {
                 Ok(r) => format!(
-                    "{} steps, {:.1} M steps/s, {} samples, max force {:.3} N",
+                    "{} steps, {:.1} M steps/s, {} samples of force and {} of DTE, max force {:.3} N, min force {:.3} N",
                     r.steps,
                     r.steps as f64 / t0.elapsed().as_secs_f64() / 1e6,
                     r.force.len(),
-                    r.max_force
+                    r.dte.len(),
+                    r.max_force,
+                    r.min_force
                 ),
                 Err(e) => format!("error: {e}"),
             }

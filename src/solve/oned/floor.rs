@@ -156,3 +156,72 @@ pub(crate) fn floor_runup(
         force: fout,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::Control;
+    use crate::solve::oned::{simulate, OnedParams, Record};
+
+    #[test]
+    fn the_floor_loop_gives_the_engines_run_up() {
+        // The paper's 1D run-up (2.24 M steps) by the floor loop and by the engine: the same
+        // model, step and arithmetic, so the peak and the least force and every recorded DTE
+        // and force agree to roundoff. 1e-12 relative: the two loops order no operation
+        // differently, so any difference is a different step (a changed predictor, branch
+        // solve or interpolation), which shows at 1e-6 or more over this many steps.
+        let model = super::super::bench::paper_model().unwrap();
+        let sweep = super::super::bench::paper_sweep();
+        let floor = floor_runup(model, &sweep, 32.0, true).unwrap();
+        let r = simulate(
+            model,
+            &sweep,
+            &OnedParams {
+                steps_per_mesh: Some(32.0),
+                record: Record::forces_and_dte(),
+                ..OnedParams::default()
+            },
+            &Control::none(),
+        )
+        .unwrap();
+        assert_eq!(r.run.steps, floor.steps);
+        let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+        assert!(
+            rel(r.max_force, floor.max_force) <= 1e-12,
+            "{} vs {}",
+            r.max_force,
+            floor.max_force
+        );
+        assert!(rel(r.min_force, floor.min_force) <= 1e-12);
+        let (force, dte) = (&r.mesh_force, &r.dte);
+        assert_eq!(
+            (force.len(), dte.len()),
+            (floor.force.len(), floor.dte.len())
+        );
+        let worst = |a: &[f64], b: &[f64]| {
+            let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            a.iter()
+                .zip(b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+                / scale
+        };
+        assert!(worst(force, &floor.force) <= 1e-12);
+        assert!(worst(dte, &floor.dte) <= 1e-12);
+        // Not a trivial run: the run-up passes the contact resonance (dynamic factor > 1.1).
+        assert!(floor.max_force > 1.1 * 100.0 / model.base_radius1);
+    }
+
+    #[test]
+    fn the_floor_loop_refuses_what_it_does_not_model() {
+        let mut model = super::super::bench::paper_model().unwrap().clone();
+        let sweep = super::super::bench::paper_sweep();
+        model.law = MeshLaw::Tangent;
+        assert!(floor_runup(&model, &sweep, 32.0, false).is_err());
+        let steady = SpeedProfile::Constant {
+            speed: 100.0,
+            duration: 0.1,
+        };
+        let model = super::super::bench::paper_model().unwrap();
+        assert!(floor_runup(model, &steady, 32.0, false).is_err());
+    }
+}

@@ -36,14 +36,14 @@ pub(crate) use super::checks::{
     check_params, coarse_warning, diverged, divergence_limit, dynamic_factor, impact_warning,
     input_warnings, mesh_law, plan, static_deflection, step_warnings,
 };
-use super::prepare::{Mesh, Prepared};
+use super::prepare::{Flank, Law, Mesh, Prepared, RowFlank};
 use super::results::{Divergence, OnedResults, Rec};
 use super::{OnedError, OnedModel};
 use crate::control::Control;
 use crate::solve::contact::{self, Prev};
 use crate::solve::energy::Ledger;
 use crate::solve::run::{poll, EnvelopeRecorder, POLL_MASK};
-use crate::sweep::{SpeedClock, SpeedProfile};
+use crate::sweep::{ClockPiece, SpeedClock, SpeedProfile};
 use std::f64::consts::PI;
 
 pub use super::params::{InitialState, OnedParams, DIVERGENCE_FACTOR, MAX_SAMPLES};
@@ -209,6 +209,34 @@ impl Coef {
         torque: f64,
         force: f64,
     ) -> Out {
+        self.step_laws::<EXC, VAR, FRIC, _, _>(
+            mesh,
+            st,
+            sums,
+            [phase, rate, torque, force],
+            &mesh.kd,
+            &mesh.kb,
+        )
+    }
+
+    /// [`Coef::step`] with the flank stiffnesses k(φ, T) (N/m) given as `kd` (drive) and
+    /// `kb` (back), so that a loop over one stiffness row is compiled for that row alone;
+    /// `at` is `[phase, rate, torque, force]`.
+    #[inline(always)]
+    pub(crate) fn step_laws<const EXC: bool, const VAR: bool, const FRIC: bool, KD, KB>(
+        &self,
+        mesh: &Mesh,
+        st: &mut State,
+        sums: &mut Sums,
+        at: [f64; 4],
+        kd: KD,
+        kb: KB,
+    ) -> Out
+    where
+        KD: Flank,
+        KB: Flank,
+    {
+        let [phase, rate, torque, force] = at;
         let (e, edot) = if EXC {
             let (e, de) = mesh.exc.eval(phase, torque);
             (e, de * rate)
@@ -257,8 +285,8 @@ impl Coef {
             // Out of line only the root ([`contact::cross`] is cold): the state stays in
             // registers, and the tail is inlined on each path with its branch known.
             let k = match target {
-                1 => mesh.kd.eval(phase, torque) * fx,
-                -1 => mesh.kb.eval(phase, torque),
+                1 => kd.k(phase, torque) * fx,
+                -1 => kb.k(phase, torque),
                 _ => 0.0,
             };
             let (r, f, fbar) = contact::cross(s, self.w, b, &p, target, k);
@@ -271,8 +299,8 @@ impl Coef {
         // were left out of line once the loop grew the FDF variant (callgrind: +12 % per step).
         // With tooth friction the drive flank carries (1 + Λ₊)·k (§A.11; fx = 1 without it).
         let k = match target {
-            1 => mesh.kd.eval(phase, torque) * fx,
-            -1 => mesh.kb.eval(phase, torque),
+            1 => kd.k(phase, torque) * fx,
+            -1 => kb.k(phase, torque),
             _ => 0.0,
         };
         let (u, elastic) = same_branch(d, g, self.w, b, target, || k, || k);
@@ -442,39 +470,53 @@ pub fn simulate(
         prep.mesh.fdf.is_some(),
         prep.mesh.fric.is_some(),
     ) {
-        (_, true, true, _) => {
-            step_loop::<false, true, true, false>(&prep, &mut rec, &mut env, control)
-        }
+        (_, true, true, _) => laws::<false, true, true, false>(&prep, &mut rec, &mut env, control),
         (_, false, true, _) => {
-            step_loop::<false, false, true, false>(&prep, &mut rec, &mut env, control)
+            laws::<false, false, true, false>(&prep, &mut rec, &mut env, control)
         }
         (true, true, _, false) => {
-            step_loop::<true, true, false, false>(&prep, &mut rec, &mut env, control)
+            laws::<true, true, false, false>(&prep, &mut rec, &mut env, control)
         }
         (true, false, _, false) => {
-            step_loop::<true, false, false, false>(&prep, &mut rec, &mut env, control)
+            laws::<true, false, false, false>(&prep, &mut rec, &mut env, control)
         }
         (false, true, _, false) => {
-            step_loop::<false, true, false, false>(&prep, &mut rec, &mut env, control)
+            laws::<false, true, false, false>(&prep, &mut rec, &mut env, control)
         }
         (false, false, _, false) => {
-            step_loop::<false, false, false, false>(&prep, &mut rec, &mut env, control)
+            laws::<false, false, false, false>(&prep, &mut rec, &mut env, control)
         }
         (true, true, _, true) => {
-            step_loop::<true, true, false, true>(&prep, &mut rec, &mut env, control)
+            laws::<true, true, false, true>(&prep, &mut rec, &mut env, control)
         }
         (true, false, _, true) => {
-            step_loop::<true, false, false, true>(&prep, &mut rec, &mut env, control)
+            laws::<true, false, false, true>(&prep, &mut rec, &mut env, control)
         }
         (false, true, _, true) => {
-            step_loop::<false, true, false, true>(&prep, &mut rec, &mut env, control)
+            laws::<false, true, false, true>(&prep, &mut rec, &mut env, control)
         }
         (false, false, _, true) => {
-            step_loop::<false, false, false, true>(&prep, &mut rec, &mut env, control)
+            laws::<false, false, false, true>(&prep, &mut rec, &mut env, control)
         }
     };
     control.finish(WHAT);
     Ok(prep.results(tally, rec, env))
+}
+
+/// The step loop with its flank laws: monomorphised for one stiffness row per flank (the
+/// constant-torque table, the paper's case), the prepared law's own dispatch otherwise.
+fn laws<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool>(
+    p: &Prepared,
+    rec: &mut Rec,
+    env: &mut EnvelopeRecorder,
+    control: &Control,
+) -> Tally {
+    match (&p.mesh.kd, &p.mesh.kb) {
+        (Law::Row(d), Law::Row(b)) if !FDF => {
+            step_loop::<EXC, VAR, FDF, FRIC, _, _>(p, RowFlank(d), RowFlank(b), rec, env, control)
+        }
+        _ => step_loop::<EXC, VAR, FDF, FRIC, _, _>(p, &p.mesh.kd, &p.mesh.kb, rec, env, control),
+    }
 }
 
 /// What the step loop tallied over the steps taken.
@@ -605,20 +647,22 @@ struct StepRow {
 
 /// Step from the initial state to the end of the run, a stop request or a divergence,
 /// recording into `rec` and `env` (no allocation: their buffers are preallocated).
-fn step_loop<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool>(
+fn step_loop<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool, KD, KB>(
     p: &Prepared,
+    kd: KD,
+    kb: KB,
     rec: &mut Rec,
     env: &mut EnvelopeRecorder,
     control: &Control,
-) -> Tally {
-    let (mesh, coef, model, limit) = (&p.mesh, &p.coef, p.model, p.limit);
+) -> Tally
+where
+    KD: Flank,
+    KB: Flank,
+{
+    let (mesh, coef) = (&p.mesh, &p.coef);
     let (n_steps, dt, every) = (p.run.planned_steps, p.run.step, p.run.every);
-    let zf = mesh.teeth as f64 / (2.0 * PI);
-    let inv_rb1 = 1.0 / mesh.r_b1;
     let clock = SpeedClock::new(p.speed);
     let mut piece = clock.piece(dt);
-    let torque_at = |t: f64| mesh.const_torque.unwrap_or_else(|| model.torque.torque(t));
-    let tq_c = mesh.const_torque.unwrap_or(0.0); // read only when !VAR: the constant torque
     let mut st = p.st0;
     let (mut fmax, mut fmin) = (p.out0.total, p.out0.total);
     let (mut n_free, mut n_back) = (0usize, 0usize);
@@ -640,68 +684,27 @@ fn step_loop<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool
     let e0 = st.energy(m, b);
     let (mut e_max, mut e_min) = (e0, e0);
     let mut last_cycle = f64::NAN;
-    let (mut beyond, mut f_elastic_max) = (0usize, 0.0f64);
-    let (mut loss, mut input) = (0.0, 0.0);
+    let mut acc = Acc::default();
     let (rec_on, fdf_state) = (p.any_series, st.fdf);
     let mut block = [StepRow::default(); BLOCK];
     let mut n0 = 1usize;
     while n0 <= n_steps {
         let n1 = (n0 + BLOCK - 1).min(n_steps);
-        let mut last = n1;
         // The stepping pass: the recursion and what must see every step's state.
-        for (n, row) in (n0..=n1).zip(block.iter_mut()) {
-            let t = n as f64 * dt;
-            if !piece.holds(t) {
-                piece = clock.piece(t);
-            }
-            let (theta, w) = piece.at(t);
-            let cycles = zf * theta;
-            let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
-            let phase = cycles - whole as f64;
-            let (tq, force) = if VAR {
-                let tq = torque_at(t);
-                (tq, tq * inv_rb1)
-            } else {
-                (tq_c, st.force)
-            };
-            let o = match (FDF, &mesh.fdf) {
-                (true, Some(fdf)) => {
-                    let o = coef.step_fdf::<VAR>(mesh, fdf, &mut st, &mut sums, phase, tq, force);
-                    if st.seg.abs() == fdf.top {
-                        beyond += 1;
-                        f_elastic_max = f_elastic_max.max(o.elastic.abs());
-                    }
-                    o
-                }
-                _ => {
-                    coef.step::<EXC, VAR, FRIC>(mesh, &mut st, &mut sums, phase, zf * w, tq, force)
-                }
-            };
-            if FRIC {
-                // The mesh power loss N·(ω1 + ω2)·L(φ) (§A.11; the factor applied at the end), on
-                // the drive flank only (N ≤ 0 elsewhere), and the input power T·ω1.
-                loss += o.elastic.max(0.0) * w * o.loss;
-                input += tq * w;
-            }
-            // One comparison: false for NaN as for |δ| beyond the limit.
-            #[allow(clippy::neg_cmp_op_on_partial_ord)]
-            if !(o.delta.abs() <= limit) {
-                divergence = Some(diverged(t, w, o.delta, limit));
-                last = n - 1;
-                break;
-            }
-            *row = StepRow {
-                cycle: whole as f64,
-                w,
-                phase,
-                x: st.x,
-                v: st.v,
-                delta: o.delta,
-                elastic: o.elastic,
-                total: o.total,
-                v_mesh: st.v_mesh,
-                contact: o.contact,
-            };
+        let (last, div) = step_block::<EXC, VAR, FDF, FRIC, KD, KB>(
+            p,
+            kd,
+            kb,
+            &clock,
+            &mut piece,
+            &mut st,
+            &mut sums,
+            &mut acc,
+            [n0, n1],
+            &mut block,
+        );
+        if div.is_some() {
+            divergence = div;
         }
         // The bookkeeping pass over the steps n0..=last.
         for (n, r) in (n0..=last).zip(block.iter()) {
@@ -797,9 +800,116 @@ fn step_loop<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool
         stopped,
         ledger,
         last: st,
-        beyond,
-        f_elastic_max,
-        loss,
-        input,
+        beyond: acc.beyond,
+        f_elastic_max: acc.f_elastic_max,
+        loss: acc.loss,
+        input: acc.input,
     }
+}
+
+/// What the stepping pass sums besides the energy terms: FDF steps beyond the table and the
+/// largest elastic force there (N), Σ N·ω1·L(φ) and Σ T·ω1 with friction (W).
+#[derive(Clone, Copy, Default)]
+struct Acc {
+    beyond: usize,
+    f_elastic_max: f64,
+    loss: f64,
+    input: f64,
+}
+
+/// The stepping pass of the steps `n0..=n1` (`span`) into `block`: the recursion, the
+/// per-step sums and the divergence test. Out of line, with the state, the sums and the clock
+/// piece copied into locals and written back at the end, so the register allocator sees the
+/// recursion alone (inlined into the whole loop it spilled the state to the stack: the loop
+/// ran at 55 % of the floor loop's speed). Returns the last step that passed the divergence
+/// test and the divergence, if any.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn step_block<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool, KD, KB>(
+    p: &Prepared,
+    kd: KD,
+    kb: KB,
+    clock: &SpeedClock,
+    piece_io: &mut ClockPiece,
+    st_io: &mut State,
+    sums_io: &mut Sums,
+    acc_io: &mut Acc,
+    span: [usize; 2],
+    block: &mut [StepRow; BLOCK],
+) -> (usize, Option<Divergence>)
+where
+    KD: Flank,
+    KB: Flank,
+{
+    let (mesh, coef, model, limit) = (&p.mesh, &p.coef, p.model, p.limit);
+    let [n0, n1] = span;
+    let dt = p.run.step;
+    let zf = mesh.teeth as f64 / (2.0 * PI);
+    let inv_rb1 = 1.0 / mesh.r_b1;
+    let torque_at = |t: f64| mesh.const_torque.unwrap_or_else(|| model.torque.torque(t));
+    let tq_c = mesh.const_torque.unwrap_or(0.0); // read only when !VAR: the constant torque
+    let (mut st, mut sums, mut piece, mut acc) = (*st_io, *sums_io, *piece_io, *acc_io);
+    let mut last = n1;
+    let mut divergence = None;
+    for (n, row) in (n0..=n1).zip(block.iter_mut()) {
+        let t = n as f64 * dt;
+        if !piece.holds(t) {
+            piece = clock.piece(t);
+        }
+        let (theta, w) = piece.at(t);
+        let cycles = zf * theta;
+        let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
+        let phase = cycles - whole as f64;
+        let (tq, force) = if VAR {
+            let tq = torque_at(t);
+            (tq, tq * inv_rb1)
+        } else {
+            (tq_c, st.force)
+        };
+        let o = match (FDF, &mesh.fdf) {
+            (true, Some(fdf)) => {
+                let o = coef.step_fdf::<VAR>(mesh, fdf, &mut st, &mut sums, phase, tq, force);
+                if st.seg.abs() == fdf.top {
+                    acc.beyond += 1;
+                    acc.f_elastic_max = acc.f_elastic_max.max(o.elastic.abs());
+                }
+                o
+            }
+            _ => coef.step_laws::<EXC, VAR, FRIC, KD, KB>(
+                mesh,
+                &mut st,
+                &mut sums,
+                [phase, zf * w, tq, force],
+                kd,
+                kb,
+            ),
+        };
+        if FRIC {
+            // The mesh power loss N·(ω1 + ω2)·L(φ) (§A.11; the factor applied at the end), on
+            // the drive flank only (N ≤ 0 elsewhere), and the input power T·ω1.
+            acc.loss += o.elastic.max(0.0) * w * o.loss;
+            acc.input += tq * w;
+        }
+        // One comparison: false for NaN as for |δ| beyond the limit.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        if !(o.delta.abs() <= limit) {
+            divergence = Some(diverged(t, w, o.delta, limit));
+            last = n - 1;
+            break;
+        }
+        *row = StepRow {
+            cycle: whole as f64,
+            w,
+            phase,
+            x: st.x,
+            v: st.v,
+            delta: o.delta,
+            elastic: o.elastic,
+            total: o.total,
+            v_mesh: st.v_mesh,
+            contact: o.contact,
+        };
+    }
+    (*st_io, *sums_io, *piece_io, *acc_io) = (st, sums, piece, acc);
+    (last, divergence)
 }

@@ -99,6 +99,31 @@ fn row_lerp(row: &[f64], phase: f64) -> f64 {
     row[i0] + f * (row[i1] - row[i0])
 }
 
+/// A flank's stiffness k(φ, T) as the step loop evaluates it (N/m), so that the loop can be
+/// compiled for one stiffness row alone ([`RowFlank`]) or for any prepared law (`&Law`).
+pub(crate) trait Flank: Copy {
+    /// Stiffness at mesh phase `phase` ≥ 0 and torque `torque` (N·m) (N/m).
+    fn k(self, phase: f64, torque: f64) -> f64;
+}
+
+/// One stiffness row over phase (N/m), interpolated as [`Law::Row`] is.
+#[derive(Clone, Copy)]
+pub(crate) struct RowFlank<'a>(pub &'a [f64]);
+
+impl Flank for RowFlank<'_> {
+    #[inline(always)]
+    fn k(self, phase: f64, _torque: f64) -> f64 {
+        row_lerp(self.0, phase)
+    }
+}
+
+impl Flank for &Law {
+    #[inline(always)]
+    fn k(self, phase: f64, torque: f64) -> f64 {
+        self.eval(phase, torque)
+    }
+}
+
 /// The STE displacement excitation prepared for the hot loop (zero-mean rows).
 #[derive(Clone, Debug)]
 pub(crate) enum Exc {
