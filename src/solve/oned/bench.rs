@@ -182,7 +182,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                 };
                 let t0 = std::time::Instant::now();
                 match paper_model().and_then(|m| {
-                    simulate(&m, &sweep(), &params, &Control::none()).map_err(|e| e.to_string())
+                    simulate(m, &sweep(), &params, &Control::none()).map_err(|e| e.to_string())
                 }) {
                     Ok(r) => {
                         let s = t0.elapsed().as_secs_f64();
@@ -212,7 +212,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                 };
                 let t0 = std::time::Instant::now();
                 match paper_model().and_then(|m| {
-                    simulate(&m, &sweep(), &params, &Control::none()).map_err(|e| e.to_string())
+                    simulate(m, &sweep(), &params, &Control::none()).map_err(|e| e.to_string())
                 }) {
                     Ok(r) => format!(
                         "{} steps, {:.1} M steps/s, max force {:.3} N",
@@ -257,7 +257,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             run: Box::new(move || {
                 let t0 = std::time::Instant::now();
                 match paper_model()
-                    .and_then(|m| rk4_reference(&m, &sweep(), 32).map_err(|e| e.to_string()))
+                    .and_then(|m| rk4_reference(m, &sweep(), 32).map_err(|e| e.to_string()))
                 {
                     Ok(r) => {
                         let s = t0.elapsed().as_secs_f64();

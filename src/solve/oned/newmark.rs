@@ -626,7 +626,7 @@ fn count_run(n_free: &mut usize, n_back: &mut usize, branch: i8, steps: usize) {
 /// divides `POLL_MASK + 1`, so the checks and the stop poll fall on block ends at the same
 /// steps as before.
 const BLOCK: usize = 128;
-const _: () = assert!((POLL_MASK + 1) % BLOCK == 0);
+const _: () = assert!((POLL_MASK + 1).is_multiple_of(BLOCK));
 
 /// What the bookkeeping pass needs of one step.
 #[derive(Clone, Copy, Default)]
