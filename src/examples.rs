@@ -8,7 +8,10 @@
 //! [`PaperOptions`], with these defaults: 120 mm shafts with bearings at both ends (radial
 //! 5e8 N/m, the bearing at 0 also axial 1e8 N/m), 20 mm gear bores (ISO 53 rack A), input torque
 //! 100 N·m at the input shaft's start, a rigid brake at the output shaft's end, the mean mesh
-//! stiffness from a loaded tooth contact analysis at that torque, 5 mm shaft elements.
+//! stiffness from a loaded tooth contact analysis at that torque, 5 mm shaft elements, no drive
+//! or load inertia, E = 2·10^5 MPa. The paper study (`scripts/paper_case.rhai`) adds the
+//! paper's rotor inertias as drive and load inertias and reacts the load through a compliant
+//! coupling (THEORY §I.1).
 //!
 //! ```
 //! use geardyn::examples::{paper_gearbox, paper_pair, PaperOptions};
@@ -22,7 +25,9 @@
 
 use crate::geometry::{Gear, GearSpec, GeometryError, Pair, PairSpec, Rack};
 use crate::material::Material;
-use crate::model::{BearingSpec, BrakeSpec, BuildError, ConnectOptions, Gearbox, ShaftSpec};
+use crate::model::{
+    BearingSpec, BrakeSpec, BuildError, ConnectOptions, Gearbox, LoadInertia, ShaftSpec,
+};
 use crate::solve::oned::{Damping, Excitation, MeshStiffness, OnedModel};
 use crate::stiffness::{SteOptions, StiffnessError};
 use crate::sweep::{SpeedProfile, TorqueProfile};
@@ -43,7 +48,7 @@ pub const PAPER_ROTOR_INERTIA: f64 = 0.0115;
 
 /// Gear data of Table 2 shared by both gears: normal module 3.175 mm, α_n 20°, face 26 mm,
 /// ISO 53 rack A, 20 mm bore, steel; `teeth` and the signed helix angle `helix` (rad) differ.
-fn paper_gear(name: &str, teeth: i64, helix: f64) -> GearSpec {
+fn paper_gear(name: &str, teeth: i64, helix: f64, hub_radius: Option<f64>) -> GearSpec {
     GearSpec {
         name: name.into(),
         teeth,
@@ -54,7 +59,7 @@ fn paper_gear(name: &str, teeth: i64, helix: f64) -> GearSpec {
         rack: Rack::ISO53_A,
         shift: 0.0,
         bore_diameter: 20.0 * MM,
-        hub_radius: None,
+        hub_radius,
         material: Material::steel(),
     }
 }
@@ -62,8 +67,15 @@ fn paper_gear(name: &str, teeth: i64, helix: f64) -> GearSpec {
 /// The paper's pair: the 28-tooth right-hand pinion and the 53-tooth left-hand wheel
 /// (β = 20°), tight centre distance, with `backlash` (m, along the transverse line of action).
 pub fn paper_pair(backlash: f64) -> Result<Pair, GeometryError> {
-    let pinion = Gear::new(&paper_gear("pinion", 28, 20.0 * DEG))?;
-    let wheel = Gear::new(&paper_gear("wheel", 53, -20.0 * DEG))?;
+    paper_pair_with_hub(backlash, None)
+}
+
+/// [`paper_pair`] with both gear bodies' hub radius `hub_radius` (m; `None`: the 10 mm shaft
+/// radius), the radius from which the gear body twists in series with the mesh (THEORY §A.10):
+/// the paper gives neither hub nor bore, so the study varies it.
+pub fn paper_pair_with_hub(backlash: f64, hub_radius: Option<f64>) -> Result<Pair, GeometryError> {
+    let pinion = Gear::new(&paper_gear("pinion", 28, 20.0 * DEG, hub_radius))?;
+    let wheel = Gear::new(&paper_gear("wheel", 53, -20.0 * DEG, hub_radius))?;
     Pair::new(
         pinion,
         wheel,
@@ -89,6 +101,20 @@ pub struct PaperOptions {
     pub k_axial: f64,
     /// Largest shaft element length (m).
     pub element_length: f64,
+    /// Polar inertia of the drive rotor at the input shaft's start, where the torque acts (kg·m²;
+    /// 0: none).
+    pub drive_inertia: f64,
+    /// Polar inertia of the load rotor at the output shaft's far end, where the brake reacts the
+    /// torque (kg·m²; 0: none).
+    pub load_inertia: f64,
+    /// Torsional stiffness of the coupling between the load and ground at the output's far end
+    /// (N·m/rad; `None`: a rigid brake, which holds the load inertia still).
+    pub coupling: Option<f64>,
+    /// Torsional damping of that coupling (N·m·s/rad).
+    pub coupling_damping: f64,
+    /// Young's modulus of the shafts (Pa; Table 2: 2·10^5 MPa); a large value makes the shafts
+    /// near-rigid for the study's model checks.
+    pub shaft_modulus: f64,
 }
 
 impl Default for PaperOptions {
@@ -100,16 +126,25 @@ impl Default for PaperOptions {
             k_radial: 5e8,
             k_axial: 1e8,
             element_length: 5.0 * MM,
+            drive_inertia: 0.0,
+            load_inertia: 0.0,
+            coupling: None,
+            coupling_damping: 0.0,
+            shaft_modulus: Material::steel().e,
         }
     }
 }
 
 /// The paper's two-shaft gearbox around `pair` (module doc): shafts `input` and `output`,
 /// bearings `input A`/`input B`/`output A`/`output B`, the mesh `pinion/wheel` with the
-/// LTCA mean stiffness at the input torque.
+/// LTCA mean stiffness at the input torque; the drive rotor at the input's start and the load
+/// rotor at the output's end (load inertias, θz only) when their inertias are given (THEORY §I.1).
 pub fn paper_gearbox(pair: &Pair, o: &PaperOptions) -> Result<Gearbox, BuildError> {
     let mut b = Gearbox::new();
-    let steel = Material::steel();
+    let steel = Material {
+        e: o.shaft_modulus,
+        ..Material::steel()
+    };
     for shaft in ["input", "output"] {
         b.add_shaft(ShaftSpec::uniform(
             shaft,
@@ -134,7 +169,25 @@ pub fn paper_gearbox(pair: &Pair, o: &PaperOptions) -> Result<Gearbox, BuildErro
     }
     b.connect(pair, ConnectOptions::default())?;
     b.add_torque("input", 0.0, o.torque);
-    b.add_brake(BrakeSpec::rigid("output", o.span));
+    // Rotors as θz inertias only: their mass and diametral inertia the paper does not give.
+    for (shaft, at, inertia) in [
+        ("input", 0.0, o.drive_inertia),
+        ("output", o.span, o.load_inertia),
+    ] {
+        if inertia > 0.0 {
+            b.add_load(LoadInertia {
+                shaft: shaft.into(),
+                position: at,
+                inertia,
+                torque: 0.0,
+            });
+        }
+    }
+    b.add_brake(BrakeSpec {
+        stiffness: o.coupling,
+        damping: o.coupling_damping,
+        ..BrakeSpec::rigid("output", o.span)
+    });
     Ok(b)
 }
 

@@ -6,6 +6,9 @@
 //! c.plot.save("mesh_force_1d_vs_3d.svg");
 //! print(c.numbers);
 //! cmp::force_envelopes(r1, r3, 28, "case 1: mesh force").save("mesh_force_n.svg");
+//! let both = cmp::laws_side_by_side([r1, r1_fdf], [r3, r3_tangent],
+//!                                   ["1D secant", "1D FDF", "3D secant", "3D tangent"], 28, "case 1");
+//! print(both.numbers.peak_rpm);
 //! ```
 
 /// Per-mesh-cycle peak mesh force over static force, 1D against 3D, against pinion speed (rpm),
@@ -39,4 +42,24 @@ fn force_envelopes(r1, r3, teeth, title) {
             labels: ["1D max per mesh cycle", "1D min per mesh cycle", "1D static (transverse)",
                      "3D max per mesh cycle", "3D min per mesh cycle", "3D static (normal)"],
             y_label: "mesh force (N)", y_range: [0.0, 1.05 * top] })
+}
+
+/// Per-mesh-cycle peak mesh force over static force against pinion speed (rpm) for any number
+/// of runs side by side: `runs_1d` (1D results) then `runs_3d` (3D results), named by `labels`
+/// in that order (e.g. two mesh laws of each model). `teeth` is the pinion's tooth count.
+/// Returns #{ plot, numbers: #{ peak_rpm: [rpm of each curve's peak], peak_ratio: [each
+/// curve's largest ratio (–)] } }.
+fn laws_side_by_side(runs_1d, runs_3d, labels, teeth, title) {
+    let curves = [];
+    for r in runs_1d { curves.push(against_rpm(r.envelope("force_max") / r.static_force)); }
+    for r in runs_3d {
+        let e = envelope(r.mesh_force, #{ speed: r.speed, teeth: teeth }).max;
+        curves.push(against_rpm(e / r.mesh_force.mean()));
+    }
+    let peak_rpm = [];
+    let peak_ratio = [];
+    for c in curves { peak_rpm.push(c.x_at_max()); peak_ratio.push(c.max()); }
+    let p = plot(curves, #{ title: title, labels: labels,
+                            y_label: "peak mesh force per mesh cycle / static force (–)" });
+    #{ plot: p, numbers: #{ peak_rpm: peak_rpm, peak_ratio: peak_ratio } }
 }

@@ -25,10 +25,11 @@ fn grid(levels) {
     cases
 }
 
-/// `text` padded with spaces to `width` characters.
+/// `text` padded with spaces to `width` characters, and at least one space after it.
 fn pad(text, width) {
     let s = text;
     while s.len() < width { s += " "; }
+    if text.len() >= width { s += " "; }
     s
 }
 

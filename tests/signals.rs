@@ -524,3 +524,58 @@ report("r.html", a.plots, #{ title: "recipe" });
     assert_eq!(read(&dir, "r.html").matches("<svg").count(), 3);
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn report_holds_headed_tables_and_the_runs_warnings() {
+    // A table's cells: numbers to 4 significant digits (1234.5678 → 1235), integers as given,
+    // text escaped; the run's warning (a series statistic over a non-finite sample) listed once
+    // with its script line; `warnings: false` leaves it out; a row of the wrong width is refused.
+    let script = r#"
+let s = series([0.0, 1.0, 2.0], [1.0, 1.0 / 0.0, 3.0], #{ name: "x", unit: "N" });
+let m = s.max();
+let t = #{ title: "Claims <1>", columns: ["claim", "value"], rows: [["a & b", 1234.5678], ["n", 28]], note: "why" };
+report("t.html", [plot(s)], #{ tables: [t] });
+report("quiet.html", [plot(s)], #{ tables: [t], warnings: false });
+"#;
+    let dir = run_ok("report-tables", script);
+    let a = read(&dir, "t.html");
+    assert!(a.contains("<h2>Claims &lt;1&gt;</h2>"), "{a}");
+    assert!(a.contains("<tr><td>a &amp; b</td><td class=\"value\">1235</td></tr>"));
+    assert!(a.contains("<tr><td>n</td><td class=\"value\">28</td></tr>"));
+    assert!(a.contains("<p class=\"table-note\">why</p>"));
+    assert!(a.contains("<h2>Warnings of the run (1)</h2>"), "{a}");
+    assert!(
+        a.contains("<pre class=\"warning\">") && a.contains(":3:"),
+        "warning with its line"
+    );
+    assert!(!a.contains('\u{1b}'), "no terminal colour codes in HTML");
+    let q = read(&dir, "quiet.html");
+    assert!(!q.contains("Warnings of the run") && q.contains("Claims"));
+    let e = run_err(
+        "report-bad-table",
+        r#"report("x.html", [], #{ tables: [#{ columns: ["a", "b"], rows: [[1]] }] });"#,
+    );
+    assert!(e.contains("has 1 cells for 2 columns"), "{e}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn a_spectrogram_of_a_series_without_speed_works_with_the_defaults() {
+    // Issue 16, bug 6: spectrogram(series) with no speed and no orders is a time-axis picture.
+    // 16384 samples of a 1 kHz tone at 16384 Hz: the documented defaults are 4096-sample frames
+    // with 50 % overlap, so (16384 − 4096)/2048 + 1 = 7 frames of 2049 bins at 4 Hz per bin.
+    let script = r#"
+let t = linspace(0.0, 1.0 - 1.0 / 16384.0, 16384);
+let y = t.map(|x| sin(6283.185307179586 * x));
+let sig = series(t, y, #{ name: "tone", unit: "N" });
+let sg = spectrogram(sig);
+sg.save("sg_default.svg");
+assert(sg.frames == 7 && sg.frame_length == 4096 && sg.hop == 2048 && sg.bins == 2049, `${sg}`);
+assert_close(sg.resolution, 4.0, 1e-12, "bin width fs/N");
+"#;
+    let dir = run_ok("spectrogram-defaults", script);
+    let svg = read(&dir, "sg_default.svg");
+    check_xml(&svg).unwrap();
+    assert!(svg.contains(">time (s)<"), "time axis");
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -233,6 +233,17 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
 
 /// `box.modes(n)` and the modes' properties, energy shares, shapes and plot.
 fn register_modes(engine: &mut Engine) {
+    def(engine, "polar_inertia", &["box: &mut gearbox", "shaft: string", "number"],
+        "Polar inertia (kg·m²) of everything on `shaft`: the shaft itself, its gear blanks, point masses and load inertias (the rigid rotor a 1D model lumps, THEORY §I.1).",
+        |b: &mut Gearbox, shaft: &str| -> RResult<f64> {
+            match b.shaft_polar_inertia(shaft) {
+                Some(i) => Ok(i),
+                None => {
+                    let names: Vec<String> = b.spec.shafts.iter().map(|s| format!("`{}`", s.name)).collect();
+                    fail(format!("polar_inertia: no shaft `{shaft}`; the gearbox has {}", names.join(", ")))
+                }
+            }
+        });
     def(engine, "modes", &["box: &mut gearbox", "n: int", "modes"],
         "The n lowest natural frequencies and mode shapes of the assembled gearbox (mean mesh stiffness), each named by its largest strain-energy share.",
         |b: &mut Gearbox, n: Dynamic| -> RResult<Modes> {

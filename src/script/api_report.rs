@@ -278,10 +278,127 @@ fn number_row(name: &str, v: &Dynamic) -> RResult<(String, String, String)> {
     Ok((name.into(), text(v)?, String::new()))
 }
 
+/// Text without ANSI colour escapes (`ESC [ … m`).
+fn strip_ansi(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut chars = s.chars();
+    while let Some(c) = chars.next() {
+        if c == '\u{1b}' {
+            for d in chars.by_ref() {
+                if d.is_ascii_alphabetic() {
+                    break;
+                }
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// The cell text of a table value: numbers with 4 significant digits, integers as they are.
+fn cell_text(v: &Dynamic) -> String {
+    if v.is_int() {
+        return v.to_string();
+    }
+    match v.as_float() {
+        Ok(x) => fmt_num(x),
+        Err(_) => v.to_string(),
+    }
+}
+
+/// The `tables` option: `[#{ title, columns: [..], rows: [[..], ..], note }]`, each rendered as a
+/// heading, an HTML table and an optional note below it.
+fn report_tables(v: &Dynamic) -> RResult<Vec<String>> {
+    let Some(list) = v.read_lock::<Array>().map(|a| a.to_vec()) else {
+        return fail(format!("report: `tables` must be an array of #{{ title, columns: [..], rows: [[..]] }}, got {}", type_of(v)));
+    };
+    let mut out = Vec::new();
+    for (i, t) in list.iter().enumerate() {
+        let Some(m) = t.read_lock::<Map>().map(|m| m.clone()) else {
+            return fail(format!(
+                "report: tables[{i}] must be a map #{{ title, columns, rows }}, got {}",
+                type_of(t)
+            ));
+        };
+        let o = Opts::new("report: tables", &m, &["title", "columns", "rows", "note"])?;
+        let title = o.str("title")?.unwrap_or_default();
+        let arr = |key: &str| -> RResult<Array> {
+            match o.get(key) {
+                Some(x) if x.is_array() => Ok(x
+                    .read_lock::<Array>()
+                    .map(|a| a.to_vec())
+                    .unwrap_or_default()),
+                Some(x) => fail(format!(
+                    "report: tables[{i}].{key} must be an array, got {}",
+                    type_of(x)
+                )),
+                None => fail(format!("report: tables[{i}] needs `{key}`")),
+            }
+        };
+        let columns = arr("columns")?;
+        let rows = arr("rows")?;
+        let mut h = String::new();
+        if !title.is_empty() {
+            h.push_str(&format!("<h2>{}</h2>\n", esc(&title)));
+        }
+        h.push_str("<table class=\"data\">\n<tr>");
+        for c in &columns {
+            h.push_str(&format!("<th>{}</th>", esc(&c.to_string())));
+        }
+        h.push_str("</tr>\n");
+        for (r, row) in rows.iter().enumerate() {
+            let Some(cells) = row.read_lock::<Array>().map(|a| a.to_vec()) else {
+                return fail(format!(
+                    "report: tables[{i}].rows[{r}] must be an array of cells, got {}",
+                    type_of(row)
+                ));
+            };
+            if cells.len() != columns.len() {
+                return fail(format!(
+                    "report: tables[{i}].rows[{r}] has {} cells for {} columns",
+                    cells.len(),
+                    columns.len()
+                ));
+            }
+            h.push_str("<tr>");
+            for c in &cells {
+                let class = if c.is_int() || c.is_float() {
+                    " class=\"value\""
+                } else {
+                    ""
+                };
+                h.push_str(&format!("<td{class}>{}</td>", esc(&cell_text(c))));
+            }
+            h.push_str("</tr>\n");
+        }
+        h.push_str("</table>\n");
+        if let Some(n) = o.str("note")? {
+            h.push_str(&format!("<p class=\"table-note\">{}</p>\n", esc(&n)));
+        }
+        out.push(h);
+    }
+    Ok(out)
+}
+
 /// The report page: title, key numbers, notes, every figure's SVG inlined. Deterministic: the
 /// date appears only when given.
-pub fn report_html(items: &Array, map: &Map) -> RResult<String> {
-    let o = Opts::new("report", map, &["title", "numbers", "notes", "date"])?;
+pub fn report_html(items: &Array, map: &Map, warnings: &[String]) -> RResult<String> {
+    let o = Opts::new(
+        "report",
+        map,
+        &["title", "numbers", "notes", "date", "tables", "warnings"],
+    )?;
+    let tables = match o.get("tables") {
+        None => Vec::new(),
+        Some(v) => report_tables(v)?,
+    };
+    let show_warnings = match o.get("warnings") {
+        None => true,
+        Some(v) => v.as_bool().map_err(|t| {
+            format!("report: `warnings` must be true (list the run's warnings, the default) or false, got {t}")
+        })?,
+    };
     let title = o.str("title")?.unwrap_or_else(|| "geardyn report".into());
     let mut rows = Vec::new();
     match o.get("numbers") {
@@ -334,7 +451,7 @@ pub fn report_html(items: &Array, map: &Map) -> RResult<String> {
         env!("CARGO_PKG_VERSION"),
         esc(&title)
     ));
-    h.push_str("<style>\nbody{font-family:sans-serif;max-width:960px;margin:2em auto;padding:0 1em;color:#222}\ntable{border-collapse:collapse;margin:1em 0}\ntd,th{border:1px solid #ccc;padding:0.25em 0.6em;text-align:left}\ntd.value{text-align:right;font-variant-numeric:tabular-nums}\nfigure{margin:2em 0}\nfigure svg{max-width:100%;height:auto}\nfooter{color:#777;font-size:0.85em;margin-top:3em}\n</style>\n</head>\n<body>\n");
+    h.push_str("<style>\nbody{font-family:sans-serif;max-width:960px;margin:2em auto;padding:0 1em;color:#222}\ntable{border-collapse:collapse;margin:1em 0}\ntd,th{border:1px solid #ccc;padding:0.25em 0.6em;text-align:left}\ntd.value{text-align:right;font-variant-numeric:tabular-nums}\npre.warning{background:#fff8e1;border-left:3px solid #e0a800;padding:0.4em 0.8em;white-space:pre-wrap;font-size:0.85em}\np.table-note{color:#555;font-size:0.9em;margin-top:-0.5em}\nfigure{margin:2em 0}\nfigure svg{max-width:100%;height:auto}\nfooter{color:#777;font-size:0.85em;margin-top:3em}\n</style>\n</head>\n<body>\n");
     h.push_str(&format!("<h1>{}</h1>\n", esc(&title)));
     for n in &notes {
         h.push_str(&format!("<p class=\"note\">{}</p>\n", esc(n)));
@@ -352,6 +469,21 @@ pub fn report_html(items: &Array, map: &Map) -> RResult<String> {
             ));
         }
         h.push_str("</table>\n");
+    }
+    for t in &tables {
+        h.push_str(t);
+    }
+    if show_warnings && !warnings.is_empty() {
+        h.push_str(&format!(
+            "<h2>Warnings of the run ({})</h2>\n",
+            warnings.len()
+        ));
+        for w in warnings {
+            h.push_str(&format!(
+                "<pre class=\"warning\">{}</pre>\n",
+                esc(&strip_ansi(w).replace(['\r'], ""))
+            ));
+        }
     }
     for (i, (t, svg)) in figs.iter().enumerate() {
         let body = svg.find("<svg").map_or(svg.as_str(), |k| &svg[k..]);
@@ -420,8 +552,11 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     });
     let c = Arc::clone(ctx);
     def(engine, "report", &["path: string", "plots: array", "opts: map", "string"],
-        "One self-contained HTML page (SVGs inlined) of plots, spectrograms, order maps, Campbell diagrams and waterfalls: #{ title, numbers: #{ name: value | [value, \"unit\"] } or [[name, value, \"unit\"], …] (kept in order), notes (string or array), date (shown only if given, so reports are reproducible) }; written atomically into the output folder. Returns the path written.",
-        move |path: &str, items: Array, m: Map| -> RResult<String> { save_bytes(&c, path, report_html(&items, &m)?.as_bytes()) });
+        "One self-contained HTML page (SVGs inlined) of plots, spectrograms, order maps, Campbell diagrams and waterfalls: #{ title, numbers: #{ name: value | [value, \"unit\"] } or [[name, value, \"unit\"], …] (kept in order), notes (string or array), tables: [#{ title, columns: [..], rows: [[..]], note }] (headed tables, numbers with 4 significant digits), warnings (default true: the run's warnings so far, each with its script line), date (shown only if given, so reports are reproducible) }; written atomically into the output folder. Returns the path written.",
+        move |path: &str, items: Array, m: Map| -> RResult<String> {
+            let warnings = c.warnings.lock().map(|w| w.clone()).unwrap_or_default();
+            save_bytes(&c, path, report_html(&items, &m, &warnings)?.as_bytes())
+        });
     let c = Arc::clone(ctx);
     def(
         engine,
@@ -429,7 +564,12 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         &["path: string", "plots: array", "string"],
         "One self-contained HTML page of the plots (SVGs inlined). Returns the path written.",
         move |path: &str, items: Array| -> RResult<String> {
-            save_bytes(&c, path, report_html(&items, &Map::new())?.as_bytes())
+            let warnings = c.warnings.lock().map(|w| w.clone()).unwrap_or_default();
+            save_bytes(
+                &c,
+                path,
+                report_html(&items, &Map::new(), &warnings)?.as_bytes(),
+            )
         },
     );
 }

@@ -186,6 +186,43 @@ impl Gearbox {
         (inertia(&m.gear1), inertia(&m.gear2))
     }
 
+    /// Polar inertia of everything on shaft `shaft` (kg·m²): the shaft's own ρ·J_p·L per section,
+    /// the mounted gear blanks, point masses and load inertias; the rigid-rotor inertia a 1D
+    /// model lumps for that shaft (THEORY §I.1). `None` if there is no such shaft.
+    pub fn shaft_polar_inertia(&self, shaft: &str) -> Option<f64> {
+        let s = self.spec.shafts.iter().find(|s| s.name == shaft)?;
+        let own: f64 = s
+            .sections
+            .iter()
+            .map(|c| {
+                let (d, di) = (c.outer_diameter, c.inner_diameter);
+                s.material.rho * std::f64::consts::PI * (d.powi(4) - di.powi(4)) / 32.0 * c.length
+            })
+            .sum();
+        let gears: f64 = self
+            .spec
+            .gears
+            .iter()
+            .filter(|g| g.shaft == shaft)
+            .map(|g| g.polar_inertia)
+            .sum();
+        let masses: f64 = self
+            .spec
+            .masses
+            .iter()
+            .filter(|m| m.shaft == shaft)
+            .map(|m| m.polar_inertia)
+            .sum();
+        let loads: f64 = self
+            .spec
+            .loads
+            .iter()
+            .filter(|l| l.shaft == shaft)
+            .map(|l| l.inertia)
+            .sum();
+        Some(own + gears + masses + loads)
+    }
+
     /// Sum of the input torques (N·m, signed).
     pub fn input_torque(&self) -> f64 {
         self.spec.torques.iter().map(|x| x.torque).sum()

@@ -207,6 +207,8 @@ impl Frame {
             let _ = writeln!(s, "<polyline fill=\"none\" stroke=\"{colour}\" stroke-width=\"1.5\"{dash} points=\"{}\"/>", p.trim_end());
         }
         s.push_str("</g>\n<g class=\"overlay-labels\">\n");
+        // (x, y, text, colour) of each end label, then moved apart vertically.
+        let mut placed: Vec<(f64, f64, &str, &str)> = Vec::new();
         for (text, pts, colour, _) in lines.iter().filter(|l| !l.0.is_empty()) {
             if let Some(i) = pts.iter().rposition(|p| self.contains(*p)) {
                 // Label where the line leaves the plot: bisect the segment to the next point.
@@ -225,16 +227,57 @@ impl Frame {
                 } else {
                     py - 4.0
                 };
-                // A halo of the contrasting colour keeps the label readable over any cell colour.
-                let halo = if *colour == "#ffffff" {
-                    "#000000"
-                } else {
-                    "#ffffff"
-                };
-                let _ = writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"{colour}\" stroke=\"{halo}\" stroke-width=\"2\" paint-order=\"stroke\" font-weight=\"bold\">{}</text>", n2(px - 4.0), n2(py), esc(text));
+                placed.push((px, py, text, colour));
             }
         }
+        separate_end_labels(&mut placed, self.top + 12.0, self.top + self.height - 4.0);
+        for (px, py, text, colour) in placed {
+            // A halo of the contrasting colour keeps the label readable over any cell colour.
+            let halo = if colour == "#ffffff" {
+                "#000000"
+            } else {
+                "#ffffff"
+            };
+            let _ = writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"{colour}\" stroke=\"{halo}\" stroke-width=\"2\" paint-order=\"stroke\" font-weight=\"bold\">{}</text>", n2(px - 4.0), n2(py), esc(text));
+        }
         s.push_str("</g>\n");
+    }
+}
+
+/// Height of an end label's line (px, 10–11 px bold sans-serif with its halo).
+const END_LABEL_HEIGHT: f64 = 13.0;
+
+/// Move end labels `(x, y baseline, text, colour)` apart vertically so that labels ending within
+/// 60 px of each other keep [`END_LABEL_HEIGHT`] between baselines, inside `[top, bottom]` (px):
+/// lines that leave the plot close together (0.528× and 1× near the axis of a Campbell
+/// diagram) get stacked labels instead of overprinted ones. Bottom-most labels keep their
+/// place first; a stack that would cross `top` is shifted down as a whole.
+fn separate_end_labels(labels: &mut [(f64, f64, &str, &str)], top: f64, bottom: f64) {
+    let mut order: Vec<usize> = (0..labels.len()).collect();
+    order.sort_by(|&a, &b| labels[b].1.total_cmp(&labels[a].1));
+    for &i in &order {
+        labels[i].1 = labels[i].1.min(bottom);
+    }
+    for k in 0..order.len() {
+        let i = order[k];
+        // Repeated: moving above one placed label can meet the next one up.
+        for _ in 0..=k {
+            for &j in &order[..k] {
+                let near = (labels[i].0 - labels[j].0).abs() < 60.0;
+                let clash = (labels[i].1 - labels[j].1).abs() < END_LABEL_HEIGHT;
+                if near && clash {
+                    labels[i].1 = labels[j].1 - END_LABEL_HEIGHT;
+                }
+            }
+        }
+    }
+    if let Some(low) = order.iter().map(|&i| labels[i].1).reduce(f64::min) {
+        if low < top {
+            let shift = top - low;
+            for l in labels.iter_mut() {
+                l.1 = (l.1 + shift).min(bottom);
+            }
+        }
     }
 }
 
@@ -301,4 +344,38 @@ pub(super) fn value_range(
         });
     }
     Ok((lo, hi))
+}
+
+#[cfg(test)]
+mod end_label_tests {
+    use super::*;
+
+    #[test]
+    fn end_labels_near_each_other_are_stacked_apart_inside_the_plot() {
+        // Two lines leaving the right edge 3 px apart below the bottom limit (the Campbell's
+        // 0.528× and 1× near the axis): both end up inside, one label height apart; a label
+        // far to the left keeps its (clamped) place. Exact: the rule is arithmetic on pixels.
+        let mut l = vec![
+            (589.0, 456.3, "0.528×", "#000000"),
+            (589.0, 453.0, "1×", "#000000"),
+            (200.0, 455.0, "x", "#000000"),
+        ];
+        separate_end_labels(&mut l, 50.0, 452.0);
+        assert_eq!(l[0].1, 452.0);
+        assert_eq!(l[1].1, 452.0 - END_LABEL_HEIGHT);
+        assert_eq!(l[2].1, 452.0);
+        // Three labels near the top: stacked downwards from the top limit instead.
+        let mut t = vec![
+            (589.0, 55.0, "a", "#000000"),
+            (589.0, 54.0, "b", "#000000"),
+            (589.0, 53.0, "c", "#000000"),
+        ];
+        separate_end_labels(&mut t, 50.0, 452.0);
+        let mut ys: Vec<f64> = t.iter().map(|x| x.1).collect();
+        ys.sort_by(f64::total_cmp);
+        assert_eq!(
+            ys,
+            vec![50.0, 50.0 + END_LABEL_HEIGHT, 50.0 + 2.0 * END_LABEL_HEIGHT]
+        );
+    }
 }
