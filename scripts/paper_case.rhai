@@ -93,6 +93,8 @@ for rigid in [true, false] {
 }
 let runs3 = doe(jobs, Fn("run3"));
 
+let harmonics = [];
+for k in 1..=8 { harmonics.push(28 * k); }
 let cases = [["case 1", "STE with rigid shafts", ste_rigid, table_rigid, "case1"],
              ["case 2", "STE with flexible shafts", ste_flex, table_flex, "case2"]];
 let plots = [fig7, campbell_plot];
@@ -125,18 +127,23 @@ for c in cases {
     let t_out = r3.torque_at("output", 0.5 * (gear_at + span));
     let e_in = envelope(t_in, #{ speed: r3.speed, teeth: 28 });
     let e_out = envelope(t_out, #{ speed: r3.speed, teeth: 28 });
-    let fig_t = plot([against_rpm(e_in.max), against_rpm(e_in.min), against_rpm(e_out.max), against_rpm(e_out.min)],
-                     #{ title: `Dynamic torque in the shafts, 3D secant, ${what} (the paper's Fig. ${fig + 1})`,
-                        labels: ["input (drive–pinion) max per mesh cycle", "input min", "output (wheel–load) max per mesh cycle", "output min"],
-                        y_label: "torque (N·m)", panels: true });
+    // Plotted as the swing about each shaft's mean torque (static input −T, output −T·r_b2/r_b1).
+    let m_in = t_in.mean(); let m_out = t_out.mean();
+    let fig_t = plot([against_rpm(e_in.max - m_in), against_rpm(e_in.min - m_in),
+                      against_rpm(e_out.max - m_out), against_rpm(e_out.min - m_out)],
+                     #{ title: `Dynamic torque in the shafts (3D, secant), ${what} (the paper's Fig. ${fig + 1})`,
+                        labels: ["input shaft (drive–pinion): max per mesh cycle", "input shaft: min per mesh cycle",
+                                 "output shaft (wheel–load): max per mesh cycle", "output shaft: min per mesh cycle"],
+                        y_label: "torque − its mean (N·m)" });
     fig_t.save(`paper/fig${two(fig + 1)}_torque_${tag}.svg`);
-    // Figs. 10 and 13: spectrogram of the input shaft's torsional response at the pinion, every
-    // mesh harmonic below 15 kHz drawn (84× leaves the picture at 10 700 rpm).
+    // Figs. 10 and 13: spectrogram of the input shaft's torsional response at the pinion, the
+    // mesh harmonics k·28 drawn and labelled up to the 8th (224×, in the picture below 4000 rpm;
+    // the higher ones are 60 dB and more below the mesh line).
     let theta = r3.probe("input", gear_at, "theta_z");
-    let sig = if sg_of == "tangential" { (theta * pair.pinion.base_radius).rename("tangential displacement at the pinion's base circle", "m") }
+    let sig = if sg_of == "tangential" { (theta * pair.pinion.base_radius).rename("r_b1·θz at the pinion", "m") }
               else { theta.rename("θz at the pinion", "rad") };
-    let sg = spectrogram(sig, #{ speed: r3.speed, orders: [28, 56, 84], db: true, f_max: 15000,
-                                 title: `Spectrogram of the input's ${if sg_of == "tangential" { "tangential displacement" } else { "torsion" }} at the pinion, ${what} (the paper's Fig. ${fig + 2})` });
+    let sg = spectrogram(sig, #{ speed: r3.speed, orders: harmonics, db: true, f_max: 15000,
+                                 title: `Input ${if sg_of == "tangential" { "tangential displacement" } else { "torsion" }} at the pinion, ${name} (the paper's Fig. ${fig + 2})` });
     sg.save(`paper/fig${two(fig + 2)}_spectrogram_${tag}.svg`);
     plots += [cmp_.plot, force_n, fig_t, sg];
     let overload = |t| (t - t.mean()).abs().max();
@@ -220,7 +227,7 @@ let claims = [
    `3D/1D peak speed ${fmt(c1.rpm_3d / c1.rpm_1d)} (${fmt(c1.rpm_1d)} / ${fmt(c1.rpm_3d)} rpm)`,
    `the 3D mesh mode (${fmt(mesh_mode)} Hz) holds the shafts' lateral and torsional compliance the 1D model lacks; with near-rigid shafts the 3D mesh mode is ${fmt(stiff_mesh)} Hz against the 1D ${fmt(stiff_1d)} Hz (the same rotors); over the unknown inputs the ratio spans ${fmt(ratio_range[0])}–${fmt(ratio_range[1])}`],
   ["case 1: similar 'amplitude of variation of the exchanged mesh force'", "similar",
-   `dynamic factor 1D ${fmt(c1.k_1d)}, 3D ${fmt(c1.k_3d)} (secant)`, "agrees: both small (the rigid-shaft STE ripple is small)"],
+   `dynamic factor 1D ${fmt(c1.k_1d)}, 3D ${fmt(c1.k_3d)} (secant)`, "agrees: both small (the rigid-shaft STE ripple is small); with rigid shafts the STE is proportional to the load, so the FDF and tangent laws give the secant's numbers"],
   ["case 2: the 1D dynamic force 'increases almost four times with respect to the mean value'", "≈ 4",
    `1D dynamic factor ${fmt(c2.k_1d)} (secant), ${fmt(c2.k_1d_fdf)} (FDF)`,
    `lower than the paper with either law; the damping ratio (unknown) moves the secant factor over ${fmt(df2_range[0])}–${fmt(df2_range[1])}, and the hub twist in series dilutes the STE ripple`],
@@ -311,6 +318,12 @@ assert(mesh_mode > 1.5 * rotors_1d, "the shafts' torsion isolates the rotors fro
 // The FDF law is stiffer than the secant about the operating point (tangent > secant, THEORY
 // §A.9), so its 1D resonance is at a higher speed in the misaligned case.
 assert(c2.rpm_1d_fdf > c2.rpm_1d, "case 2: the FDF resonance above the secant one");
+// With rigid shafts the unmodified, aligned teeth keep all their contact lines at every load,
+// so the LTCA's STE is proportional to the torque and the FDF is the secant line (THEORY §A.9:
+// F(δ) linear through the origin): in case 1 both laws give one run, to the table's roundoff
+// (1e-3 on the dynamic factor; measured identical to 4 digits).
+assert_close(c1.k_1d_fdf, c1.k_1d, 1e-3, "case 1: the FDF law is the secant law of a load-proportional STE");
+assert_close(c1.k_3d_2, c1.k_3d, 1e-3, `case 1: the ${law_3d} law is the secant law of a load-proportional STE`);
 // The paper's direction for the torque: case 2 carries more dynamic torque than case 1.
 assert(max(c2.t_in, c2.t_out) > max(c1.t_in, c1.t_out), "case 2 raises the dynamic torque");
 // Step convergence, measured here: the case-1 1D run at twice the steps (the automatic step is
