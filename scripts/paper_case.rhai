@@ -26,7 +26,7 @@ let rotor_inertia = param("rotor_inertia", 0.0115);   // kg·m², 3D drive and l
 let inertia_1d    = param("inertia_1d", 0.0115);      // kg·m², 1D I1 = I2 (0: from the 3D rotors)
 // The load reacts the torque through a torsional coupling to ground (N·m/rad; 0: a rigid brake
 // at the output's end, which holds the load inertia still). 1e4 N·m/rad puts the rig's rolling
-// mode near 100 Hz, below the lowest mesh frequency of the sweep (467 Hz).
+// mode at 45 Hz (mode 1 of the table), below the lowest mesh frequency of the sweep (467 Hz).
 let coupling      = param("coupling", 1e4);
 // Mesh laws side by side: the paper's secant law (eq. 4) and the force–deflection law in 1D;
 // in 3D the secant and the tangent law (the FDF's stiffness about the operating torque) —
@@ -222,7 +222,15 @@ let df2_range = range_of.call("df_case2_1d");
 
 // --- the paper's claims against geardyn's numbers ---------------------------------------------
 let c1 = res.case1; let c2 = res.case2;
+// The bare 3D rotors (gear blank + shaft, no drive or load inertia): what "I1, I2 from the 3D
+// model's matrices" gives for the paper's own gearbox.
+let bare = paper::gearbox(pair, torque, #{ span: span, gear_at: gear_at, k_radial: k_radial, k_axial: k_axial });
+let bare_i1 = bare.polar_inertia("input"); let bare_i2 = bare.polar_inertia("output");
+let t1 = max(c1.t_in, c1.t_out); let t2 = max(c2.t_in, c2.t_out);
 let claims = [
+  ["Table 2: I1 = I2 = 0.0115 kg·m², 'obtained from the 3D model matrices'", "0.0115 kg·m²",
+   `3D rotors without drive or load: ${fmt(bare_i1)} (input), ${fmt(bare_i2)} kg·m² (output)`,
+   `the blanks of Table 2 do not give I1 = I2; their mean, ${fmt(0.5 * (bare_i1 + bare_i2))} kg·m², is within ${fmt(100.0 * abs(0.5 * (bare_i1 + bare_i2) / 0.0115 - 1.0))} % of 0.0115, which may be how the paper took it. The study adds the paper's value as drive and load inertias in 3D and keeps it in 1D`],
   ["case 1: 1D and 3D give 'similar results in terms of frequency of resonance'", "similar",
    `3D/1D peak speed ${fmt(c1.rpm_3d / c1.rpm_1d)} (${fmt(c1.rpm_1d)} / ${fmt(c1.rpm_3d)} rpm)`,
    `the 3D mesh mode (${fmt(mesh_mode)} Hz) holds the shafts' lateral and torsional compliance the 1D model lacks; with near-rigid shafts the 3D mesh mode is ${fmt(stiff_mesh)} Hz against the 1D ${fmt(stiff_1d)} Hz (the same rotors); over the unknown inputs the ratio spans ${fmt(ratio_range[0])}–${fmt(ratio_range[1])}`],
@@ -235,11 +243,11 @@ let claims = [
    `3D dynamic factor ${fmt(c2.k_3d)} (secant) against ${fmt(c1.k_3d)} in case 1; ${law_3d} ${fmt(c2.k_3d_2)}`,
    "agrees: the 3D factor stays below the 1D one in case 2"],
   ["case 1: dynamic torque overload 'less than 5 N·m'", "< 5 N·m",
-   `${fmt(c1.t_in)} N·m input shaft, ${fmt(c1.t_out)} N·m output shaft (r_b1·F swings ${fmt(c1.t_mesh)} N·m)`,
-   "the shafts' torsion between the gears and the 0.0115 kg·m² rotors filters the mesh frequency; the paper's rotor placement and coupling are not given"],
+   `${fmt(c1.t_in)} N·m input shaft, ${fmt(c1.t_out)} N·m output shaft (the mesh torque r_b1·F·cos β_b: up to ${fmt(c1.t_mesh)} N·m from its mean)`,
+   `${if t1 < 5.0 { "agrees (below 5 N·m)" } else { "above the paper" }}: the shafts' torsion between the gears and the rotors filters the mesh frequency; the paper's rotor placement and load reaction are not given`],
   ["case 2: dynamic torque overload 'limited to 12 N·m'", "12 N·m",
-   `${fmt(c2.t_in)} N·m input shaft, ${fmt(c2.t_out)} N·m output shaft (r_b1·F swings ${fmt(c2.t_mesh)} N·m)`,
-   `case 2 / case 1 = ${fmt(max(c2.t_in, c2.t_out) / max(c1.t_in, c1.t_out))} here, ${fmt(12.0 / 5.0)} in the paper: the larger misaligned STE ripple raises the torque, as the paper says`],
+   `${fmt(c2.t_in)} N·m input shaft, ${fmt(c2.t_out)} N·m output shaft (the mesh torque r_b1·F·cos β_b: up to ${fmt(c2.t_mesh)} N·m from its mean)`,
+   `${fmt(12.0 / t2)} times lower, same order; case 2 / case 1 = ${fmt(t2 / t1)} here, more than ${fmt(12.0 / 5.0)} in the paper: the larger misaligned STE ripple raises the torque, as the paper says`],
   ["case 2: the torsional response grows, 'resonances sharper and with higher amplitudes'", "higher",
    `largest spectrogram signal ×${fmt(c2.sg_peak / c1.sg_peak)} of case 1`, "agrees"],
 ];
@@ -308,8 +316,10 @@ assert_close(c1.rpm_3d, 60.0 * mesh_mode / 28.0, 0.04, "case 1: 3D resonance spe
 // The misaligned mesh is softer (Fig. 7), so both secant resonances move down in speed (case 2).
 assert(c2.rpm_1d < c1.rpm_1d && c2.rpm_3d < c1.rpm_3d, "the softer misaligned mesh lowers the resonance speeds");
 // The explanation of claim 1: with equal rotors and near-rigid shafts (residual lateral
-// compliance ≈ k_mesh/k_shaft ≈ 0.4 %, rolling mode on the coupling ≈ 0.5 % of the mesh mode)
-// the 3D mesh mode is the 1D natural frequency within 3 %.
+// compliance ≈ k_mesh/k_shaft ≈ 0.4 %, rolling mode on the coupling (f_roll/f_mesh)² ≈ 0.2 %)
+// the 3D mesh mode is the 1D natural frequency within 3 % ("a few %", issue 16; measured −1.3 %,
+// of which those two explain about half; the helical mesh's axial and tilt coupling is the
+// likely rest, THEORY §I.1).
 assert_close(stiff_mesh, stiff_1d, 0.03, "near-rigid shafts: 3D mesh mode = 1D natural frequency");
 // The rotors at the shaft ends are isolated by the shafts' torsion (40 mm of 20 mm shaft,
 // 3e4 N·m/rad, against the mesh's 3.8e5 N·m/rad at the pinion): the 3D mesh mode sits far
@@ -325,7 +335,7 @@ assert(c2.rpm_1d_fdf > c2.rpm_1d, "case 2: the FDF resonance above the secant on
 assert_close(c1.k_1d_fdf, c1.k_1d, 1e-3, "case 1: the FDF law is the secant law of a load-proportional STE");
 assert_close(c1.k_3d_2, c1.k_3d, 1e-3, `case 1: the ${law_3d} law is the secant law of a load-proportional STE`);
 // The paper's direction for the torque: case 2 carries more dynamic torque than case 1.
-assert(max(c2.t_in, c2.t_out) > max(c1.t_in, c1.t_out), "case 2 raises the dynamic torque");
+assert(t2 > t1, "case 2 raises the dynamic torque");
 // Step convergence, measured here: the case-1 1D run at twice the steps (the automatic step is
 // 32 per mesh period at 15000 rpm, its floor) moves the dynamic factor by less than 0.5 %
 // (Newmark is second order, so the 32-step value is within ~1/3 of that of the converged one).

@@ -35,3 +35,45 @@ fn pseudo_modal_40_modes_match_the_full_paper_gearbox_through_resonance() {
         panic!("{e}");
     }
 }
+
+const ROTORS: &str = r#"
+import "std/paper" as paper;
+let pair = paper::pair(50*um);
+let kc = 1e4;
+let opts = #{ drive_inertia: 0.0115, load_inertia: 0.0115, coupling: kc, shaft_modulus: 2e14,
+              k_radial: 1e12, k_axial: 1e12 };
+let box = paper::gearbox(pair, 100*Nm, opts);
+// The rigid rotor of each shaft: the added inertia, the blank and the 120 mm, 20 mm shaft's own
+// ρ·π·d⁴/32·L (closed form; the sum is exact, 1e-12).
+let shaft = 7850.0 * 3.141592653589793 * (0.02 ** 4) / 32.0 * 0.12;
+let i_in = box.polar_inertia("input");
+let i_out = box.polar_inertia("output");
+assert_close(i_in, 0.0115 + pair.pinion.polar_inertia + shaft, 1e-12, "input rotor");
+assert_close(i_out, 0.0115 + pair.wheel.polar_inertia + shaft, 1e-12, "output rotor");
+// With near-rigid shafts the train rolls as one body on the load coupling: the lowest mode is
+// √(k_c/I_eq)/2π with I_eq = I_out + I_in·(r_b2/r_b1)² at the load (THEORY §I.2). 1 %: the
+// mesh compliance in series shifts it by about (f/f_mesh)²/2 ≈ 0.2 % and the stiffened shafts'
+// torsion by 0.03 %.
+let u = pair.wheel.base_radius / pair.pinion.base_radius;
+let f_roll = sqrt(kc / (i_out + i_in * u * u)) / (2.0 * 3.141592653589793);
+let m = box.modes(2);
+print(m);
+assert_close(m.frequencies[0], f_roll, 0.01, "rolling mode on the coupling");
+// A rigid brake holds the load inertia: the rolling mode is gone and the lowest mode is far
+// above it (more than 3 times: the brake-held train's first mode is a shaft's torsion).
+let rigid = opts;
+rigid.remove("coupling");
+let held = paper::gearbox(pair, 100*Nm, rigid);
+assert(held.modes(1).frequencies[0] > 3.0 * f_roll, "a rigid brake removes the rolling mode");
+"#;
+
+#[test]
+fn the_paper_rotors_roll_on_the_load_coupling_at_the_closed_form_frequency() {
+    let dir = common::scratch("paper-rotors");
+    let file = dir.join("rotors.rhai");
+    std::fs::write(&file, ROTORS).unwrap();
+    let ctx = common::quiet_context(&dir, &dir);
+    if let Err(e) = geardyn::script::run_file(&ctx, &file) {
+        panic!("{e}");
+    }
+}

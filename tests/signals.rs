@@ -528,8 +528,9 @@ report("r.html", a.plots, #{ title: "recipe" });
 #[test]
 fn report_holds_headed_tables_and_the_runs_warnings() {
     // A table's cells: numbers to 4 significant digits (1234.5678 → 1235), integers as given,
-    // text escaped; the run's warning (a series statistic over a non-finite sample) listed once
-    // with its script line; `warnings: false` leaves it out; a row of the wrong width is refused.
+    // text escaped; the run's warnings (a statistic and a plot of a series with a non-finite
+    // sample: two) listed with their script lines; `warnings: false` leaves them out; a row of
+    // the wrong width is refused.
     let script = r#"
 let s = series([0.0, 1.0, 2.0], [1.0, 1.0 / 0.0, 3.0], #{ name: "x", unit: "N" });
 let m = s.max();
@@ -543,7 +544,7 @@ report("quiet.html", [plot(s)], #{ tables: [t], warnings: false });
     assert!(a.contains("<tr><td>a &amp; b</td><td class=\"value\">1235</td></tr>"));
     assert!(a.contains("<tr><td>n</td><td class=\"value\">28</td></tr>"));
     assert!(a.contains("<p class=\"table-note\">why</p>"));
-    assert!(a.contains("<h2>Warnings of the run (1)</h2>"), "{a}");
+    assert!(a.contains("<h2>Warnings of the run (2)</h2>"), "{a}");
     assert!(
         a.contains("<pre class=\"warning\">") && a.contains(":3:"),
         "warning with its line"
