@@ -134,11 +134,13 @@ fn overlaps(a: &Bbox, b: &Bbox) -> bool {
 
 /// Where each marker's label goes: `(index, x, y, anchor)` for the labels that fit, tried at
 /// four corners around the marker, by descending weight (then descending y); a label that would
-/// overlap a placed label, a marker circle or leave the plot area is dropped.
+/// overlap a placed label, an order line's end label (`taken`), a marker circle or leave the
+/// plot area is dropped.
 fn place_labels(
     f: &Frame,
     shown: &[(usize, f64, f64)],
     markers: &[Marker],
+    taken: &[Bbox],
 ) -> Vec<(usize, f64, f64, &'static str)> {
     let mut order: Vec<&(usize, f64, f64)> = shown
         .iter()
@@ -155,7 +157,7 @@ fn place_labels(
         .iter()
         .map(|&(_, px, py)| (px - 4.5, py - 4.5, px + 4.5, py + 4.5))
         .collect();
-    let mut placed: Vec<Bbox> = Vec::new();
+    let mut placed: Vec<Bbox> = taken.to_vec();
     let mut out = Vec::new();
     for &&(i, px, py) in &order {
         let w = MARKER_CHAR * markers[i].label.chars().count() as f64;
@@ -265,7 +267,7 @@ pub fn render_lines(chart: &LineChart) -> Result<String, PlotError> {
             )
         })
         .collect();
-    f.lines(&mut s, &lines);
+    let end_labels = f.lines(&mut s, &lines);
     s.push_str("<g class=\"markers\">\n");
     let shown: Vec<(usize, f64, f64)> = chart
         .markers
@@ -277,7 +279,7 @@ pub fn render_lines(chart: &LineChart) -> Result<String, PlotError> {
     for &(_, px, py) in &shown {
         let _ = writeln!(s, "<circle cx=\"{}\" cy=\"{}\" r=\"4\" fill=\"none\" stroke=\"#000000\" stroke-width=\"1.5\"/>", n2(px), n2(py));
     }
-    let labels = place_labels(&f, &shown, &chart.markers);
+    let labels = place_labels(&f, &shown, &chart.markers, &end_labels);
     for &(i, x, y, anchor) in &labels {
         let _ = writeln!(
             s,

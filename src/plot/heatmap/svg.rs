@@ -185,7 +185,9 @@ impl Frame {
     }
 
     /// Polylines clipped to the plot area, each labelled at its last visible point.
-    pub(super) fn lines(&self, s: &mut String, lines: &[Styled<'_>]) {
+    /// Draw `lines` and their end labels; returns the end labels' boxes (px: left, top, right,
+    /// bottom) so that other labels can keep off them.
+    pub(super) fn lines(&self, s: &mut String, lines: &[Styled<'_>]) -> Vec<(f64, f64, f64, f64)> {
         let _ = writeln!(
             s,
             "<g class=\"overlays\" clip-path=\"url(#{})\">",
@@ -231,6 +233,14 @@ impl Frame {
             }
         }
         separate_end_labels(&mut placed, self.top + 12.0, self.top + self.height - 4.0);
+        // Bold 10–11 px text: about 7 px per character, the label ending 4 px left of the edge.
+        let boxes = placed
+            .iter()
+            .map(|&(px, py, text, _)| {
+                let w = 7.0 * text.chars().count() as f64;
+                (px - 4.0 - w, py - 11.0, px - 4.0, py + 2.0)
+            })
+            .collect();
         for (px, py, text, colour) in placed {
             // A halo of the contrasting colour keeps the label readable over any cell colour.
             let halo = if colour == "#ffffff" {
@@ -241,6 +251,7 @@ impl Frame {
             let _ = writeln!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"end\" fill=\"{colour}\" stroke=\"{halo}\" stroke-width=\"2\" paint-order=\"stroke\" font-weight=\"bold\">{}</text>", n2(px - 4.0), n2(py), esc(text));
         }
         s.push_str("</g>\n");
+        boxes
     }
 }
 

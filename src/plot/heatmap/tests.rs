@@ -543,3 +543,48 @@ fn campbell_legend_fits_the_picture_and_modes_have_distinct_colours() {
     let modes: std::collections::BTreeSet<&str> = colours[..15].iter().copied().collect();
     assert_eq!(modes.len(), 15, "{colours:?}");
 }
+
+#[test]
+fn campbell_crossing_labels_keep_off_the_order_end_labels() {
+    // Issue 16: a crossing label near the right edge was drawn over the "0.528×" end label.
+    // Both kinds of label, re-derived from the drawn coordinates at the renderer's widths
+    // (crossings 6 px per character, 11 px high; bold end labels 7 px per character, ending at
+    // their x), must not intersect.
+    let chart = crowded_campbell();
+    let svg = render_lines(&chart).unwrap();
+    let crossing: Vec<(f64, f64, f64, f64)> = marker_labels(&svg)
+        .iter()
+        .map(|(x, y, anchor, t)| {
+            let w = 6.0 * t.chars().count() as f64;
+            let (l, r) = if anchor == "start" {
+                (*x, x + w)
+            } else {
+                (x - w, *x)
+            };
+            (l, y - 9.0, r, y + 2.0)
+        })
+        .collect();
+    let group = &svg[svg.find("<g class=\"overlay-labels\">").unwrap()..];
+    let group = &group[..group.find("</g>").unwrap()];
+    let num = |line: &str, name: &str| -> f64 {
+        let key = format!(" {name}=\"");
+        let i = line.find(&key).unwrap() + key.len();
+        line[i..i + line[i..].find('"').unwrap()].parse().unwrap()
+    };
+    let ends: Vec<(f64, f64, f64, f64)> = group
+        .lines()
+        .filter(|l| l.starts_with("<text"))
+        .map(|l| {
+            let text = &l[l.find('>').unwrap() + 1..l.rfind("</text>").unwrap()];
+            let (x, y) = (num(l, "x"), num(l, "y"));
+            (x - 7.0 * text.chars().count() as f64, y - 11.0, x, y + 2.0)
+        })
+        .collect();
+    assert!(!ends.is_empty() && !crossing.is_empty());
+    for a in &crossing {
+        for b in &ends {
+            let hit = a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
+            assert!(!hit, "crossing label {a:?} over end label {b:?}");
+        }
+    }
+}
