@@ -171,6 +171,23 @@ fn tangent_of(
         .map_err(|e| engine(format!("simulate: mesh {i}: {e}")))
 }
 
+/// The force–deflection law of mesh `i` (law "fdf", THEORY.md §A.9) from the STE table `ste`
+/// of its stiffness value `v` (a `box.ste_table` or `pair.ste_table` object), transverse, with
+/// the mesh's pinion base radius.
+fn fdf_of(
+    b: &Gearbox,
+    i: usize,
+    v: &Dynamic,
+    ste: Option<&crate::table::PhaseTable>,
+) -> RResult<crate::stiffness::ForceDeflection> {
+    let is_table = v.read_lock::<super::api_ste::SteTab>().is_some();
+    let (Some(ste), Some(m), true) = (ste, b.spec.meshes.get(i), is_table) else {
+        return fail(format!("simulate: law \"fdf\" needs an STE table over 2 or more torques as the stiffness of mesh {i}, e.g. box.ste_table(pair, #{{ torques: [25, 50, 100, 200] }})"));
+    };
+    crate::stiffness::ForceDeflection::new(ste, m.base_radius1)
+        .map_err(|e| format!("simulate: mesh {i}: {e}").into())
+}
+
 pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<DynamicsParams> {
     let o = Opts::new(
         "simulate",
@@ -194,12 +211,13 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
     )?;
     let mut p = DynamicsParams::default();
     let faces = faces_of(&o, "simulate")?;
-    let tangent = match o.str("law")?.as_deref() {
-        None | Some("secant") => false,
-        Some("tangent") if o.get("stiffness").is_some() => true,
+    let (tangent, fdf) = match o.str("law")?.as_deref() {
+        None | Some("secant") => (false, false),
+        Some("tangent") if o.get("stiffness").is_some() => (true, false),
         Some("tangent") => return fail("simulate: law \"tangent\" needs `stiffness`: an STE (pair.ste(#{ torque })) or an STE table per mesh"),
-        Some("fdf") => return fail("simulate: law \"fdf\" is not in the 3D mesh yet; use law \"tangent\" (the force–deflection law's stiffness about the operating torque) in 3D, or the 1D model: oned(pair, #{ stiffness: table, law: \"fdf\" })"),
-        Some(s) => return fail(format!("simulate: law \"{s}\" is unknown; use \"secant\" (eq. 4, the default) or \"tangent\" (dF/dδ at the operating torque)")),
+        Some("fdf") if o.get("stiffness").is_some() => (false, true),
+        Some("fdf") => return fail("simulate: law \"fdf\" needs `stiffness`: an STE table over 2 or more torques per mesh, e.g. box.ste_table(pair, #{ torques: [25, 50, 100, 200] })"),
+        Some(s) => return fail(format!("simulate: law \"{s}\" is unknown; use \"secant\" (eq. 4, the default), \"tangent\" (dF/dδ at the operating torque) or \"fdf\" (the force–deflection law of an STE table)")),
     };
     if let Some(k) = o.get("stiffness") {
         let list: Vec<Dynamic> = match k.read_lock::<Array>() {
@@ -211,6 +229,13 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
                 stiffness_of(v, &format!("simulate: stiffness of mesh {i}"))?;
             if tangent {
                 stiffness = tangent_of(b, sys, i, v, ste.as_ref(), o.get("torque"))?;
+            }
+            if fdf {
+                p.meshes.push(MeshLaw {
+                    fdf: Some(fdf_of(b, i, v, ste.as_ref())?),
+                    ..MeshLaw::default()
+                });
+                continue;
             }
             p.meshes.push(MeshLaw {
                 stiffness: Some(stiffness),

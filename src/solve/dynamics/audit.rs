@@ -49,7 +49,7 @@ pub(super) fn energies(
 ) -> (f64, f64) {
     let mut el = 0.5 * space.stiff.quad(x);
     for (m, st) in meshes.iter().zip(steps) {
-        el += st.prev.energy(m.b) - 0.5 * m.kappa * st.delta * st.delta;
+        el += st.potential(m) - 0.5 * m.kappa * st.delta * st.delta;
     }
     (0.5 * space.mass.quad(v), el)
 }

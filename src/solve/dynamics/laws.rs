@@ -49,6 +49,9 @@ pub(crate) enum KLaw {
     Row(Vec<f64>),
     /// Full table, interpolated in torque each step.
     Table(PhaseTable),
+    /// The force–deflection law along the normal (THEORY.md §A.9, `super::fdf`): the force is
+    /// piecewise linear in the deflection, so "stiffness" is the slope of the current segment.
+    Fdf(Box<crate::solve::oned::fdf::FdfMesh>),
 }
 
 impl KLaw {
@@ -59,6 +62,8 @@ impl KLaw {
             KLaw::Const(k) => *k,
             KLaw::Row(r) => periodic_lerp(r, phase),
             KLaw::Table(t) => t.eval(phase, torque),
+            // The FDF step sets the segment's slope itself (`super::fdf`).
+            KLaw::Fdf(_) => 0.0,
         }
     }
 
@@ -68,6 +73,7 @@ impl KLaw {
             KLaw::Const(k) => *k,
             KLaw::Row(r) => r.iter().sum::<f64>() / r.len() as f64,
             KLaw::Table(t) => t.mean_at(torque),
+            KLaw::Fdf(f) => super::fdf::mean_tangent(&f.law, torque),
         }
     }
 
@@ -77,6 +83,7 @@ impl KLaw {
             KLaw::Const(k) => std::slice::from_ref(k),
             KLaw::Row(r) => r,
             KLaw::Table(t) => &t.values,
+            KLaw::Fdf(f) => return f.law.slope_range(),
         };
         vals.iter()
             .fold((f64::INFINITY, 0.0), |(lo, hi), v| (lo.min(*v), hi.max(*v)))
@@ -210,6 +217,21 @@ pub(crate) struct MeshStep {
     pub prev_e: f64,
     pub prev_edot: f64,
     pub prev_rate: f64,
+    /// FDF law only (`super::fdf`): the segment of the deflection (0 dead zone, > 0 drive,
+    /// < 0 back) and the mesh potential V(r) (J).
+    pub seg: i32,
+    pub pot: f64,
+}
+
+impl MeshStep {
+    /// The mesh's elastic potential at this step (J): ½f·h for a linear law, V(r) for the FDF.
+    #[inline(always)]
+    pub(crate) fn potential(&self, m: &MeshRt) -> f64 {
+        match m.k {
+            KLaw::Fdf(_) => self.pot,
+            _ => self.prev.energy(m.b),
+        }
+    }
 }
 
 /// α, β of the branch `state` (module doc), the carried force difference −q included in β.
@@ -289,6 +311,9 @@ pub(super) fn finish(
 /// a step that changes branch takes the discrete-gradient root of §E.4 (closed form).
 #[inline(always)]
 pub(crate) fn solve_one(m: &MeshRt, s: &mut MeshStep, cap: f64, a1: f64) {
+    if let KLaw::Fdf(f) = &m.k {
+        return super::fdf::solve_one(m, f, s, cap, a1);
+    }
     let damp0 = m.c * (s.vt - a1 * s.dt - s.edot) - s.q;
     let p = s.prev;
     // φ at the dead-zone edges δ = e ± b: the elastic force the step carries there is zero
@@ -399,6 +424,9 @@ pub(crate) fn solve_many(
         ftrial,
         grad,
     } = sc;
+    if super::fdf::any(meshes) {
+        return super::fdf::solve_many(meshes, steps, cap, a1, a, rhs, dx, delta, ftrial, grad);
+    }
     for i in 0..m {
         state[i] = steps[i].state;
     }

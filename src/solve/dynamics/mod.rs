@@ -72,6 +72,7 @@ mod audit;
 mod bench;
 mod convex;
 mod crossing;
+mod fdf;
 mod laws;
 pub mod newmark;
 mod plan;
@@ -112,6 +113,14 @@ pub enum DynamicsError {
         value: f64,
         /// The allowed range, with unit.
         range: &'static str,
+    },
+    /// A force–deflection law that cannot be used as given (THEORY.md §A.9).
+    #[error("3D run, mesh `{mesh}`: {message}")]
+    Fdf {
+        /// Mesh name.
+        mesh: String,
+        /// What is wrong, with the allowed range or the alternative.
+        message: String,
     },
     /// A mesh law is invalid.
     #[error("3D run, mesh `{mesh}`: {what} {value} {unit} is outside the allowed range {range}")]
@@ -228,6 +237,12 @@ pub struct MeshLaw {
     /// `None`: one spring at the face centre (§D.1), as `FaceSlices::new(1)`.
     #[serde(default)]
     pub slices: Option<FaceSlices>,
+    /// The force–deflection law (FDF, THEORY.md §A.9) of an STE table over torques, along the
+    /// transverse line of action (forces T/r_b1 in N, approaches in m) as the 1D model takes it;
+    /// converted to the normal in the run. When given it is the mesh's force law and
+    /// `stiffness` is not used; `None`: the linear law of `stiffness`.
+    #[serde(default)]
+    pub fdf: Option<crate::stiffness::ForceDeflection>,
 }
 
 /// Structural damping of the run.
@@ -342,6 +357,8 @@ mod fixtures;
 mod tests;
 #[cfg(test)]
 mod tests_energy;
+#[cfg(test)]
+mod tests_fdf;
 #[cfg(test)]
 mod tests_more;
 #[cfg(test)]

@@ -118,6 +118,14 @@ impl Plan<'_> {
                 ));
             }
         }
+        for (&(start, _), sm) in self.groups.iter().zip(&end.summ) {
+            let (name, k) = (
+                &self.sys.meshes[self.prep.meshes[start].parent].name,
+                &meshes[start].k,
+            );
+            run.warnings
+                .extend(super::fdf::range_warning(name, k, sm.0));
+        }
         let theta_end = SpeedClock::new(self.sweep).at(end.taken as f64 * dt).0;
         let (u1, ub, s_ext) = (&self.stat.u1, &self.stat.ub, self.s_ext);
         let ue = &self.stat.ue;

@@ -133,7 +133,15 @@ impl<'a> Plan<'a> {
             "record every n-th step with a larger `every` or fewer `probes`",
         )
         .map_err(DynamicsError::Budget)?;
-        let stat = static_parts(sys, &prep.meshes, &prep.force)?;
+        let mut prep = prep;
+        let mut stat = static_parts(sys, &prep.meshes, &prep.force)?;
+        let s0 = params
+            .torque
+            .as_ref()
+            .map_or(1.0, |tp| tp.torque(0.0) / prep.torque_ref);
+        if super::fdf::equilibrium_offsets(&mut prep, &stat, s0) {
+            stat = static_parts(sys, &prep.meshes, &prep.force)?;
+        }
         let s_ext = params.torque.as_ref().map_or(1.0, |tp| {
             let (lo, hi) = tp.range();
             if hi.abs() >= lo.abs() {
@@ -363,6 +371,7 @@ pub(super) fn initial(
             s: st.state,
         };
         st.rate = st.vt;
+        super::fdf::init(m, st);
     }
     // Divergence limits: a large multiple of backlash + static deflection + initial deflection.
     for (m, st) in meshes.iter_mut().zip(&steps) {

@@ -561,7 +561,7 @@ pub(crate) fn record(
             Tap::Energy => {
                 let mut e = 0.5 * space.mass.quad(v) + 0.5 * space.stiff.quad(x);
                 for (m, st) in meshes.iter().zip(steps) {
-                    e += st.prev.energy(m.b) - 0.5 * m.kappa * st.delta * st.delta;
+                    e += st.potential(m) - 0.5 * m.kappa * st.delta * st.delta;
                 }
                 e
             }

@@ -163,6 +163,8 @@ fn scaled_law(k: &KLaw, f: f64) -> KLaw {
             n: t.n,
             values: t.values.iter().map(|v| v * f).collect(),
         }),
+        // The FDF is refused with slices > 1 (`super::fdf::check_slices`).
+        KLaw::Fdf(_) => k.clone(),
     }
 }
 

@@ -54,7 +54,7 @@
 
 mod bench;
 mod checks;
-mod fdf;
+pub(crate) mod fdf;
 pub mod newmark;
 mod params;
 mod prepare;

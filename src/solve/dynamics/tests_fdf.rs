@@ -1,0 +1,280 @@
+//! The force–deflection law in the 3D model (issue 12, THEORY.md §A.9, 3D paragraph).
+
+use super::fixtures::paper_gearbox_system;
+use super::*;
+use crate::control::Control;
+use crate::fe::System;
+use crate::stiffness::ForceDeflection;
+use crate::sweep::{SpeedProfile, TorqueProfile};
+use crate::units::{MM, RPM};
+
+/// A hardening STE table over `torques` (N·m), 64 phases: STE(φ, T) = 6.7 µm·(T/100)^0.8·
+/// (1 + 0.1·cos 2πφ), the shape of a contact that spreads with load (tangent = 1.25 × secant).
+fn hardening(torques: &[f64]) -> PhaseTable {
+    let n = 64;
+    let mut v = Vec::with_capacity(n * torques.len());
+    for &t in torques {
+        for k in 0..n {
+            let phi = k as f64 / n as f64;
+            v.push(6.7e-6 * (t / 100.0).powf(0.8) * (1.0 + 0.1 * (2.0 * PI * phi).cos()));
+        }
+    }
+    PhaseTable::new(torques.to_vec(), n, v).unwrap()
+}
+
+/// A linear STE table (STE ∝ T, the same at every phase) of transverse stiffness `k` (N/m) for
+/// a pinion of base radius `rb` (m), rows at `torques`.
+fn linear(torques: &[f64], k: f64, rb: f64) -> PhaseTable {
+    let n = 16;
+    let v = torques
+        .iter()
+        .flat_map(|&t| std::iter::repeat_n(t / rb / k, n))
+        .collect();
+    PhaseTable::new(torques.to_vec(), n, v).unwrap()
+}
+
+fn fdf_law(sys: &System, mesh: usize, t: &PhaseTable) -> MeshLaw {
+    MeshLaw {
+        fdf: Some(ForceDeflection::new(t, sys.meshes[mesh].base_radius1).unwrap()),
+        ..MeshLaw::default()
+    }
+}
+
+use std::f64::consts::PI;
+
+fn constant(rpm: f64, duration: f64) -> SpeedProfile {
+    SpeedProfile::Constant {
+        speed: rpm * RPM,
+        duration,
+    }
+}
+
+#[test]
+fn a_slow_fdf_run_at_constant_torque_holds_the_tables_static_approach_at_every_phase() {
+    // At 30 rpm the mesh frequency (14 Hz) is 1/300 of the mesh mode: the run is quasi-static,
+    // its dynamic part (f_mesh/f_n)² ≈ 1e-5 of the approach plus the ringing of the kinks of
+    // the piecewise-linear law, damped by ζ = 0.05. The mesh deflection must be b + cos β_b ·
+    // STE(φ, T) along the normal (the FDF reproduces the table's statics, §A.9) at a tabulated
+    // torque (100 N·m) and between rows (150 N·m, the table's linear interpolation in torque):
+    // 1e-3 of the mean approach bounds that dynamic part with margin (measured in the message).
+    let sys = paper_gearbox_system();
+    let t = hardening(&[25.0, 50.0, 100.0, 200.0, 400.0]);
+    let m = &sys.meshes[0];
+    let cb = (1.0 - m.geometry.normal[2].powi(2)).sqrt();
+    for torque in [100.0, 150.0] {
+        let mut law = fdf_law(&sys, 0, &t);
+        law.damping = Some(MeshDamping::Ratio(0.05));
+        let p = DynamicsParams {
+            meshes: vec![law],
+            torque: Some(TorqueProfile::Constant(torque)),
+            probes: vec![
+                Probe::mesh("pair", MeshQuantity::Deflection),
+                Probe::mesh("pair", MeshQuantity::Phase),
+                Probe::mesh("pair", MeshQuantity::ElasticForce),
+            ],
+            envelopes: false,
+            ..DynamicsParams::default()
+        };
+        let r = simulate(&sys, &constant(30.0, 0.08), &p, &Control::none()).unwrap();
+        let (d, ph, f) = (
+            &r.probes[0].values,
+            &r.probes[1].values,
+            &r.probes[2].values,
+        );
+        let mean = cb * t.mean_at(torque);
+        let mut worst = 0.0f64;
+        for i in 0..d.len() {
+            let want = m.backlash + cb * t.eval(ph[i], torque);
+            worst = worst.max((d[i] - want).abs() / mean);
+        }
+        let fs = torque / (m.base_radius1 * cb);
+        let ferr = f.iter().fold(0.0f64, |a, x| a.max((x - fs).abs())) / fs;
+        eprintln!(
+            "{torque} N·m: max |δ − b − STE·cos β_b| / mean approach = {worst:.2e}, max |F − F_static|/F_static = {ferr:.2e}, {} steps",
+            r.run.steps
+        );
+        assert!(worst < 1e-3, "{torque} N·m: {worst:.3e}");
+        assert!(r.run.warnings.iter().all(|w| !w.contains("fdf")));
+    }
+}
+
+/// The rattle case of `sys` (undamped, backlash 25 µm, the input torque stepped 100 → 10 N·m
+/// at 3000 rpm) with laws `laws` and `reduction`.
+fn rattle(
+    sys: &System,
+    laws: Vec<MeshLaw>,
+    reduction: Reduction,
+    duration: f64,
+) -> DynamicsResults {
+    let laws = laws
+        .into_iter()
+        .map(|l| MeshLaw {
+            backlash: Some(25e-6),
+            damping: Some(MeshDamping::Constant(0.0)),
+            ..l
+        })
+        .collect();
+    let p = DynamicsParams {
+        meshes: laws,
+        torque: Some(TorqueProfile::Ramp {
+            from: 100.0,
+            to: 10.0,
+            duration: 0.0,
+        }),
+        reduction,
+        envelopes: false,
+        ..DynamicsParams::default()
+    };
+    simulate(sys, &constant(3000.0, duration), &p, &Control::none()).unwrap()
+}
+
+#[test]
+fn the_fdf_of_a_linear_table_is_the_linear_3d_run() {
+    // STE ∝ T at every phase: the FDF is the linear spring k_t = 5e8 N/m through the origin,
+    // so the run through contact loss (the rattle case) must be the linear law's (the same
+    // Newmark step, the same discrete gradient at impacts, the normal conversion k_n = k_t/cos²
+    // β_b on both) up to roundoff: two different closed forms of the same roots (1e-12 each
+    // step) that the rattle's impacts amplify over 5 ms; 1e-7 of the static force holds it.
+    let sys = paper_gearbox_system();
+    let rb = sys.meshes[0].base_radius1;
+    let t = linear(&[5.0, 200.0], 5e8, rb);
+    for red in [Reduction::Full, Reduction::Cutoff(20_000.0)] {
+        let lin = MeshLaw {
+            stiffness: Some(MeshStiffness::Constant(5e8)),
+            ..MeshLaw::default()
+        };
+        let a = rattle(&sys, vec![lin], red, 0.005);
+        let b = rattle(&sys, vec![fdf_law(&sys, 0, &t)], red, 0.005);
+        assert!(a.meshes[0].contact_loss_share > 0.05, "{:?}", a.meshes[0]);
+        let fs = a.meshes[0].static_force.abs();
+        let err = a.probes[0]
+            .values
+            .iter()
+            .zip(&b.probes[0].values)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+            / fs;
+        eprintln!(
+            "{red:?}: linear vs FDF of a linear table: max |ΔF|/F_static = {err:.2e}, contact loss {:.3}",
+            b.meshes[0].contact_loss_share
+        );
+        assert!(err < 1e-7, "{red:?}: {err:.3e}");
+        assert_eq!(
+            a.meshes[0].contact_loss_share,
+            b.meshes[0].contact_loss_share
+        );
+    }
+}
+
+#[test]
+fn an_undamped_fdf_run_through_contact_loss_keeps_the_energy_balance() {
+    // The hardening law, no damping, the torque stepped to 10 % (inside the rows): the mesh
+    // separates and hits both flanks; the exact segment solve with the discrete gradient
+    // across segments and the parametric work of the moving knots booked (§A.9, §E.4) closes
+    // the audit to roundoff (1e-9 of the energy swing; the linear law's bound in
+    // tests_energy is 1e-3, its measured residual ~1e-13).
+    let sys = paper_gearbox_system();
+    let t = hardening(&[5.0, 25.0, 50.0, 100.0, 200.0, 400.0]);
+    for red in [Reduction::Full, Reduction::Cutoff(20_000.0)] {
+        let r = rattle(&sys, vec![fdf_law(&sys, 0, &t)], red, 0.02);
+        let e = &r.run.energy;
+        eprintln!(
+            "{red:?}: FDF rattle: contact loss {:.3}, back contact {:.4}, {e:?}",
+            r.meshes[0].contact_loss_share, r.meshes[0].back_contact_share
+        );
+        assert!(r.meshes[0].contact_loss_share > 0.05, "{:?}", r.meshes[0]);
+        assert!(e.energy_error < 1e-9, "{red:?}: {e:?}");
+    }
+}
+
+#[test]
+fn two_coupled_fdf_meshes_match_the_linear_law_and_rattle_without_creating_energy() {
+    // The two-stage train (THEORY.md §E.1's coupled solve, here the damped Newton on the
+    // discrete-gradient laws of `fdf`): (1) the FDF of linear tables in steady contact (no
+    // torque step) equals the linear law's run: on one segment with a constant slope the
+    // discrete gradient is the trapezoidal force, so only Newton's stopping test (1e-15 of the
+    // deflection scale) separates them: 1e-9 of the static force; (2) the hardening law
+    // through rattle closes the energy audit to the Newton tolerance (1e-6 bound; measured in
+    // the message).
+    let sys = super::tests::sys_of(&crate::fe::examples::fixture_two_stage(10.0 * MM));
+    let lin = |j: usize| linear(&[1.0, 5000.0], 5e8, sys.meshes[j].base_radius1);
+    let steady = |laws: Vec<MeshLaw>| {
+        let p = DynamicsParams {
+            meshes: laws,
+            envelopes: false,
+            every: 8,
+            ..DynamicsParams::default()
+        };
+        simulate(&sys, &constant(3000.0, 0.005), &p, &Control::none()).unwrap()
+    };
+    let k = |_| MeshLaw {
+        stiffness: Some(MeshStiffness::Constant(5e8)),
+        ..MeshLaw::default()
+    };
+    let a = steady(vec![k(0), k(1)]);
+    let b = steady(vec![fdf_law(&sys, 0, &lin(0)), fdf_law(&sys, 1, &lin(1))]);
+    for j in 0..2 {
+        let fs = a.meshes[j].static_force.abs();
+        let err = a.probes[4 * j]
+            .values
+            .iter()
+            .zip(&b.probes[4 * j].values)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+            / fs;
+        eprintln!("two-stage mesh {j}: linear vs FDF max |ΔF|/F_static = {err:.2e}");
+        assert!(err < 1e-9, "mesh {j}: {err:.3e}");
+    }
+    let h = hardening(&[2.0, 10.0, 50.0, 100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0]);
+    let r = rattle(
+        &sys,
+        vec![fdf_law(&sys, 0, &h), fdf_law(&sys, 1, &h)],
+        Reduction::Full,
+        0.02,
+    );
+    let lost: Vec<f64> = r.meshes.iter().map(|m| m.contact_loss_share).collect();
+    eprintln!(
+        "two-stage FDF rattle: contact loss {lost:?}, {:?}",
+        r.run.energy
+    );
+    assert!(lost.iter().any(|&s| s > 0.05), "{lost:?}");
+    assert!(r.run.energy.energy_error < 1e-6, "{:?}", r.run.energy);
+}
+
+#[test]
+fn fdf_options_outside_their_range_are_refused_with_the_allowed_range() {
+    // A run torque outside the rows, slices > 1 and an STE excitation are refused (§A.9);
+    // a force beyond the last row is warned about with the table's range.
+    let sys = paper_gearbox_system();
+    let t = hardening(&[25.0, 50.0]);
+    let run = |law: MeshLaw| {
+        let p = DynamicsParams {
+            meshes: vec![law],
+            envelopes: false,
+            ..DynamicsParams::default()
+        };
+        simulate(&sys, &constant(3000.0, 0.002), &p, &Control::none())
+    };
+    let e = run(fdf_law(&sys, 0, &t)).unwrap_err().to_string();
+    assert!(
+        e.contains("outside the STE table's rows [25, 50] N·m"),
+        "{e}"
+    );
+    let t = hardening(&[25.0, 50.0, 100.0, 200.0]);
+    let mut law = fdf_law(&sys, 0, &t);
+    law.slices = Some(FaceSlices::new(4));
+    let e = run(law).unwrap_err().to_string();
+    assert!(e.contains("allowed: slices 1"), "{e}");
+    let mut law = fdf_law(&sys, 0, &t);
+    law.ste = Some(t.clone());
+    assert!(run(law).unwrap_err().to_string().contains("twice"));
+    // Rows up to 100 N·m only at 100 N·m: the dynamic force passes the last row.
+    let t = hardening(&[25.0, 50.0, 100.0]);
+    let r = run(fdf_law(&sys, 0, &t)).unwrap();
+    assert!(
+        r.run
+            .warnings
+            .iter()
+            .any(|w| w.contains("above the STE table's largest row (100 N·m")),
+        "{:?}",
+        r.run.warnings
+    );
+}
