@@ -21,6 +21,8 @@ pub struct Modes {
     pub results: Arc<ModalResults>,
     /// The system they belong to.
     pub system: Arc<System>,
+    /// The mesh stiffness the modes use, named (THEORY.md §A.9).
+    pub note: String,
 }
 
 /// The static solution of a gearbox.
@@ -71,7 +73,7 @@ fn along(sys: &System, shaft: usize, dof: usize, q: &[f64], name: &str, unit: &s
 }
 
 fn modes_summary(m: &Modes) -> String {
-    let mut s = format!("{} modes:", m.results.modes.len());
+    let mut s = format!("{} modes ({}):", m.results.modes.len(), m.note);
     for (i, md) in m.results.modes.iter().enumerate() {
         s.push_str(&format!(
             "\n  {:>2}  {:>10} Hz  {}",
@@ -231,19 +233,31 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_fn("to_debug", |s: &mut Static| static_summary(s));
 }
 
+/// `box.modes(n, #{ law, stiffness, torque })` (module of the stiffness: `api_dyn_opts::modal_stiffness`).
+fn modes_with(b: &mut Gearbox, n: Dynamic, opts: &Map) -> RResult<Modes> {
+    let n = count(&n, "modes: n", 1)?;
+    let o = Opts::new("modes", opts, &["law", "stiffness", "torque"])?;
+    let sys = b.system()?;
+    let (sys, note) = super::api_dyn_opts::modal_stiffness(b, sys, &o, "modes")?;
+    if n > sys.n_dof {
+        return fail(format!("modes: n = {n} exceeds the {} degrees of freedom of the assembled gearbox; ask for n in [1, {}]", sys.n_dof, sys.n_dof));
+    }
+    let r = modal::modes(&sys, &ModalParams::lowest(n)).map_err(|e| b.located(&e.to_string()))?;
+    Ok(Modes {
+        results: Arc::new(r),
+        system: sys,
+        note,
+    })
+}
+
 /// `box.modes(n)` and the modes' properties, energy shares, shapes and plot.
 fn register_modes(engine: &mut Engine) {
     def(engine, "modes", &["box: &mut gearbox", "n: int", "modes"],
-        "The n lowest natural frequencies and mode shapes of the assembled gearbox (mean mesh stiffness), each named by its largest strain-energy share.",
-        |b: &mut Gearbox, n: Dynamic| -> RResult<Modes> {
-            let n = count(&n, "modes: n", 1)?;
-            let sys = b.system()?;
-            if n > sys.n_dof {
-                return fail(format!("modes: n = {n} exceeds the {} degrees of freedom of the assembled gearbox; ask for n in [1, {}]", sys.n_dof, sys.n_dof));
-            }
-            let r = modal::modes(&sys, &ModalParams::lowest(n)).map_err(|e| b.located(&e.to_string()))?;
-            Ok(Modes { results: Arc::new(r), system: sys })
-        });
+        "The n lowest natural frequencies and mode shapes of the assembled gearbox (the connect mesh stiffness; box.modes(n, #{ law: \"tangent\", stiffness, torque }) for the tangent at the operating torque), each named by its largest strain-energy share.",
+        |b: &mut Gearbox, n: Dynamic| -> RResult<Modes> { modes_with(b, n, &Map::new()) });
+    def(engine, "modes", &["box: &mut gearbox", "n: int", "opts: map", "modes"],
+        "The n lowest modes with the mesh stiffness of #{ law: \"connect\" (default: the connect stiffness) | \"tangent\" (the mean tangent dF/dδ of `stiffness`, an STE or STE table per mesh, at the operating pinion torque; `torque`: input N·m, default the gearbox's), stiffness, torque }; the summary names the stiffness used (THEORY.md §A.9).",
+        |b: &mut Gearbox, n: Dynamic, o: Map| -> RResult<Modes> { modes_with(b, n, &o) });
     getter(
         engine,
         "modes",

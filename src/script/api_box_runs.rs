@@ -120,9 +120,9 @@ fn register_box_oned(engine: &mut Engine, ctx: &Ctx) {
 /// `box.campbell(#{ … })`: the Campbell diagram against the input-shaft speed.
 fn register_box_campbell(engine: &mut Engine) {
     def(engine, "campbell", &["box: &mut gearbox", "opts: map", "campbell"],
-        "Campbell diagram of the gearbox against the input-shaft speed: #{ speeds: [from, to] (rad/s), modes (default 10), points (default 60), mesh_harmonics (default 2), shaft_harmonics (default 1), gyroscopic (default false), f_max (Hz), title }; mesh-order and shaft-order lines, crossings marked.",
+        "Campbell diagram of the gearbox against the input-shaft speed: #{ speeds: [from, to] (rad/s), modes (default 10), points (default 60), mesh_harmonics (default 2), shaft_harmonics (default 1), gyroscopic (default false), f_max (Hz), title, law: \"connect\" (default) | \"tangent\" with stiffness (STE or STE table per mesh) and torque (input N·m) as box.modes(n, opts) }; mesh-order and shaft-order lines, crossings marked; the default title names the mesh stiffness used.",
         |b: &mut Gearbox, m: Map| -> RResult<super::api_report::Campbell> {
-            let o = Opts::new("campbell", &m, &["speeds", "modes", "points", "mesh_harmonics", "shaft_harmonics", "gyroscopic", "f_max", "title", "width", "height"])?;
+            let o = Opts::new("campbell", &m, &["speeds", "modes", "points", "mesh_harmonics", "shaft_harmonics", "gyroscopic", "f_max", "title", "width", "height", "law", "stiffness", "torque"])?;
             let Some(sp) = o.get("speeds") else {
                 return fail("campbell: option `speeds: [from, to]` (input-shaft speeds, rad/s) is required");
             };
@@ -131,6 +131,7 @@ fn register_box_campbell(engine: &mut Engine) {
                 return fail("campbell: `speeds` must be [from, to] in rad/s");
             };
             let sys = b.system()?;
+            let (sys, note) = super::api_dyn_opts::modal_stiffness(b, sys, &o, "campbell")?;
             let n = o.get("modes").map(|v| count(v, "campbell: modes", 1)).transpose()?.unwrap_or(10);
             let modal = modal::modes(&sys, &ModalParams::lowest(n)).map_err(|e| b.located(&e.to_string()))?;
             let reference = b.input_shaft(&sys);
@@ -158,7 +159,7 @@ fn register_box_campbell(engine: &mut Engine) {
                 }
             }
             if !map.contains_key("title") {
-                map.insert("title".into(), Dynamic::from(format!("Campbell diagram against `{}` speed", sys.shafts[reference].name)));
+                map.insert("title".into(), Dynamic::from(format!("Campbell diagram against `{}` speed ({note})", sys.shafts[reference].name)));
             }
             super::api_report::campbell(&map)
         });

@@ -188,6 +188,87 @@ fn fdf_of(
         .map_err(|e| format!("simulate: mesh {i}: {e}").into())
 }
 
+/// The mesh stiffness of `box.modes` / `box.campbell` (`func`) from their options `law`,
+/// `stiffness`, `torque` (THEORY.md §A.9): without `law` (or `law: "connect"`) the System as
+/// assembled (the `connect` stiffness, the paper's reproduction); `law: "tangent"` (or `"fdf"`,
+/// whose small motions about the load see the same tangent) each listed mesh at the mean tangent
+/// of its STE or STE table at its operating pinion torque. Returns the System and the note
+/// naming the stiffness used ("mesh `pair` at tangent stiffness 2.73e8 N/m at 100 N·m").
+pub fn modal_stiffness(
+    b: &Gearbox,
+    sys: std::sync::Arc<crate::fe::System>,
+    o: &Opts,
+    func: &str,
+) -> RResult<(std::sync::Arc<crate::fe::System>, String)> {
+    let connect = || {
+        let k: Vec<String> = sys
+            .meshes
+            .iter()
+            .map(|m| {
+                format!(
+                    "`{}` {} N/m",
+                    m.name,
+                    crate::series::fmt_num(m.mesh_stiffness)
+                )
+            })
+            .collect();
+        format!("mesh at the connect stiffness (normal): {}", k.join(", "))
+    };
+    match o.str("law")?.as_deref() {
+        None | Some("connect") => {
+            if o.get("stiffness").is_some() || o.get("torque").is_some() {
+                return fail(format!("{func}: `stiffness` and `torque` go with `law: \"tangent\"` (the tangent at the operating torque); without `law` the modes use the connect stiffness"));
+            }
+            let note = connect();
+            Ok((sys, note))
+        }
+        Some("tangent") | Some("fdf") => {
+            let Some(k) = o.get("stiffness") else {
+                return fail(format!("{func}: law \"tangent\" needs `stiffness`: an STE (pair.ste(#{{ torque }})) or an STE table per mesh, e.g. box.ste_table(pair, #{{ torques: [25, 50, 100, 200], torque: 100 }})"));
+            };
+            let list: Vec<Dynamic> = match k.read_lock::<Array>() {
+                Some(a) => a.clone(),
+                None => vec![k.clone()],
+            };
+            if list.len() > sys.meshes.len() {
+                return fail(format!("{func}: {} stiffnesses given but the gearbox has {} meshes", list.len(), sys.meshes.len()));
+            }
+            let input = match o.get("torque") {
+                Some(t) => torque_of(t, &format!("{func}: torque"))?.torque(0.0),
+                None => b.input_torque(),
+            };
+            let mut tangents = Vec::new();
+            let mut notes = Vec::new();
+            for (i, v) in list.iter().enumerate() {
+                let (_, ste) = stiffness_of(v, &format!("{func}: stiffness of mesh {i}"))?;
+                let t = tangent_of(b, &sys, i, v, ste.as_ref(), o.get("torque"))?;
+                let (kt, at) = match &t {
+                    crate::solve::oned::MeshStiffness::Table(t) => (t.mean_at(t.torques[0]), t.torques[0]),
+                    crate::solve::oned::MeshStiffness::Constant(k) => (*k, input),
+                };
+                tangents.push((i, kt));
+                notes.push((i, kt, at));
+            }
+            let (s2, kn) = crate::solve::dynamics::at_tangent_stiffness(&sys, &tangents);
+            let text: Vec<String> = notes
+                .iter()
+                .zip(&kn)
+                .map(|(&(i, kt, at), k)| {
+                    format!(
+                        "mesh `{}` at tangent stiffness {} N/m at {} N·m pinion torque (normal {} N/m)",
+                        sys.meshes[i].name,
+                        crate::series::fmt_num(kt),
+                        crate::series::fmt_num(at),
+                        crate::series::fmt_num(*k)
+                    )
+                })
+                .collect();
+            Ok((std::sync::Arc::new(s2), text.join("; ")))
+        }
+        Some(s) => fail(format!("{func}: law \"{s}\" is unknown; use \"connect\" (the connect stiffness, the default) or \"tangent\" (dF/dδ at the operating torque, with `stiffness` and optionally `torque`)")),
+    }
+}
+
 pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<DynamicsParams> {
     let o = Opts::new(
         "simulate",

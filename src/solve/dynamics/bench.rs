@@ -172,6 +172,50 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             }),
         },
         Case {
+            name: "dyn3d-runup-paper-fdf",
+            what: "the reduced run-up (modes below 20 kHz) with the force–deflection law (THEORY.md §A.9) of the pair's LTCA STE table at 25–400 N·m against the secant law at 100 N·m: the per-step time ratio FDF/secant, the middle value of 3 interleaved pairs",
+            target: None,
+            run: Box::new(|| {
+                let (sys, k) = match paper_system_10mm() {
+                    Ok(s) => s,
+                    Err(e) => return format!("error: {e}"),
+                };
+                let pair = match paper_pair(0.0) {
+                    Ok(p) => p,
+                    Err(e) => return format!("error: {e}"),
+                };
+                let table = match crate::stiffness::ste_table(&pair, &[25.0, 50.0, 75.0, 100.0, 150.0, 200.0, 300.0, 400.0], &crate::stiffness::SteOptions::default()) {
+                    Ok(t) => t,
+                    Err(e) => return format!("error: {e}"),
+                };
+                let law = match crate::stiffness::ForceDeflection::new(&table.ste, sys.meshes[0].base_radius1) {
+                    Ok(l) => l,
+                    Err(e) => return format!("error: {e}"),
+                };
+                let secant = paper_params(sys, k, Reduction::Cutoff(20_000.0));
+                let mut fdf = secant.clone();
+                fdf.meshes[0].stiffness = None;
+                fdf.meshes[0].fdf = Some(law);
+                let per_step = |p: &DynamicsParams| -> Result<(f64, f64), String> {
+                    let r = simulate(sys, &paper_sweep(), p, &crate::control::Control::none()).map_err(|e| e.to_string())?;
+                    Ok((r.timings.stepping / r.run.steps.max(1) as f64, r.meshes[0].max_force))
+                };
+                let mut ratios = Vec::new();
+                let mut last = (0.0, 0.0, 0.0, 0.0);
+                for _ in 0..3 {
+                    let (a, fa) = match per_step(&secant) { Ok(v) => v, Err(e) => return format!("error: {e}") };
+                    let (b, fb) = match per_step(&fdf) { Ok(v) => v, Err(e) => return format!("error: {e}") };
+                    ratios.push(b / a);
+                    last = (a, b, fa, fb);
+                }
+                ratios.sort_by(f64::total_cmp);
+                format!(
+                    "FDF / secant per step: median {:.2}× (ratios {:.2}, {:.2}, {:.2}); last pair {:.2} vs {:.2} µs/step; peak mesh force {:.0} N (secant) vs {:.0} N (FDF)",
+                    ratios[1], ratios[0], ratios[1], ratios[2], 1e6 * last.0, 1e6 * last.1, last.2, last.3
+                )
+            }),
+        },
+        Case {
             name: "dyn3d-dof-scaling",
             what: "µs per step, full and reduced (modes < 20 kHz), for 10, 5, 2.5, 1.25 mm elements (first 0.5 s of the run-up at the paper's step)",
             target: None,

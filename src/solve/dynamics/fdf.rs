@@ -24,6 +24,7 @@
 //! Vₙ(rₙ)).
 
 use super::laws::{KLaw, MeshRt, MeshStep};
+use crate::fe::System;
 use crate::solve::contact::Prev;
 use crate::solve::contact_pwl::{self, PwlPrev, RSeg};
 use crate::solve::oned::fdf::FdfMesh;
@@ -399,4 +400,20 @@ pub(crate) fn equilibrium_offsets(
         any = true;
     }
     any
+}
+
+/// The System `sys` with each listed mesh `(index, k̄_t)` given the normal stiffness
+/// k_n = k̄_t / cos² β_b of its mean transverse tangent stiffness k̄_t (N/m; THEORY.md §A.6, §A.9):
+/// the System whose modes and Campbell diagram are those of small motions about the operating
+/// load. Returns the System and the normal stiffnesses set (N/m).
+pub fn at_tangent_stiffness(sys: &System, tangents: &[(usize, f64)]) -> (System, Vec<f64>) {
+    let mut s = sys.clone();
+    let mut set = Vec::with_capacity(tangents.len());
+    for &(i, kt) in tangents {
+        let m = &mut s.meshes[i];
+        let cos2 = (1.0 - m.geometry.normal[2].powi(2)).max(1e-12);
+        m.mesh_stiffness = kt / cos2;
+        set.push(m.mesh_stiffness);
+    }
+    (s, set)
 }

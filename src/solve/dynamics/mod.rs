@@ -85,6 +85,7 @@ pub mod slices;
 mod space;
 
 pub use bench::bench_cases;
+pub use fdf::at_tangent_stiffness;
 #[cfg(test)]
 pub(crate) use fixtures::{
     full_and_reduced, paper_gearbox_spec, paper_gearbox_system, paper_params, paper_stiffness_table,

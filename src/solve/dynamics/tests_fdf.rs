@@ -278,3 +278,47 @@ fn fdf_options_outside_their_range_are_refused_with_the_allowed_range() {
         r.run.warnings
     );
 }
+
+#[test]
+fn the_modes_system_at_the_tangent_carries_the_closed_form_tangent_along_the_normal() {
+    // For STE ∝ T^0.8 the tangent is closed-form: dF/dδ = F/(0.8·δ) at every phase. The FDF's
+    // tangent at the 100 N·m row is the slope of the parabola through the rows at 80, 100 and
+    // 125 N·m, whose error for this power law is 0.1 % (0.93 % at rows 50/100/200, falling with
+    // the square of the log spacing): 3e-3 bounds it. `at_tangent_stiffness` must put the mean
+    // tangent over the normal, k_n = k̄_t/cos² β_b, into the System's mesh spring read back by
+    // the modes (THEORY.md §A.6).
+    let sys = paper_gearbox_system();
+    let m = &sys.meshes[0];
+    let rb = m.base_radius1;
+    let t = hardening(&[50.0, 80.0, 100.0, 125.0, 200.0]);
+    let law = ForceDeflection::new(&t, rb).unwrap();
+    let row = law.tangent_row(100.0).unwrap();
+    let kt = row.iter().sum::<f64>() / row.len() as f64;
+    let closed: f64 = (0..t.n)
+        .map(|k| (100.0 / rb) / (0.8 * t.row(2)[k]))
+        .sum::<f64>()
+        / t.n as f64;
+    eprintln!(
+        "mean tangent {kt:.5e} N/m vs closed form {closed:.5e} ({:+.2e})",
+        kt / closed - 1.0
+    );
+    assert!((kt / closed - 1.0).abs() < 3e-3);
+    let (s2, kn) = at_tangent_stiffness(&sys, &[(0, kt)]);
+    let cos2 = 1.0 - m.geometry.normal[2].powi(2);
+    assert!((s2.meshes[0].mesh_stiffness - kt / cos2).abs() < 1e-9 * kt);
+    assert_eq!(kn, vec![s2.meshes[0].mesh_stiffness]);
+    // The mesh mode is stiffer at the tangent than at the connect stiffness the fixture has
+    // when that is below it (a check that the modes see the new spring).
+    let f = |s: &System| {
+        let r =
+            crate::solve::modal::modes(s, &crate::solve::modal::ModalParams::lowest(12)).unwrap();
+        r.frequencies().into_iter().fold(0.0f64, f64::max)
+    };
+    let (f0, f1) = (f(&sys), f(&s2));
+    eprintln!(
+        "highest of 12 modes: connect {f0:.1} Hz, tangent {f1:.1} Hz (k {:.3e} → {:.3e})",
+        m.mesh_stiffness,
+        kt / cos2
+    );
+    assert!((f1 > f0) == (kt / cos2 > m.mesh_stiffness));
+}
