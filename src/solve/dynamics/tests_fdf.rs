@@ -322,3 +322,90 @@ fn the_modes_system_at_the_tangent_carries_the_closed_form_tangent_along_the_nor
     );
     assert!((f1 > f0) == (kt / cos2 > m.mesh_stiffness));
 }
+
+#[test]
+fn a_stiff_3d_fdf_runup_equals_the_1d_fdf_runup() {
+    // The paper's helical pair on shafts and bearings 1e6× stiffer, the wheel with a load
+    // inertia (the 1D model's assumptions, `tests_oned`), the hardening FDF in both models
+    // (transverse in 1D, converted to the normal in 3D), the same damping coefficient along the
+    // transverse line (c_n = c_t/cos² β_b), the same step, each started in its own FDF
+    // equilibrium at phase 0. Through the mesh resonance the normal force times cos β_b must be
+    // the 1D force within 1e-2 of the static force, and the peak's force and speed within 1 %
+    // (the linear law's comparison reaches 1e-3 at this stiffness; the FDF's kinks and its start
+    // offset through the mean tangent leave more).
+    use crate::solve::oned::{self, OnedModel, OnedParams};
+    let (spec, r1, r2) = super::tests_oned::stiff_helical_spec(1e6);
+    let sys = super::tests::sys_of(&spec);
+    let t = hardening(&[25.0, 50.0, 75.0, 100.0, 150.0, 200.0, 300.0, 400.0]);
+    let law = ForceDeflection::new(&t, r1).unwrap();
+    let cos2 = 1.0 - sys.meshes[0].geometry.normal[2].powi(2);
+    let sweep = SpeedProfile::Runup {
+        from: 4500.0 * RPM,
+        to: 7500.0 * RPM,
+        duration: 0.2,
+    };
+    let secant = PhaseTable::new(
+        vec![100.0],
+        t.n,
+        t.row(3).iter().map(|d| 100.0 / (r1 * d)).collect(),
+    )
+    .unwrap();
+    let model = OnedModel {
+        inertia1: super::tests_oned::shaft_inertia(&sys, 0),
+        inertia2: super::tests_oned::shaft_inertia(&sys, 1),
+        base_radius1: r1,
+        base_radius2: r2,
+        teeth1: 28,
+        stiffness: MeshStiffness::Table(secant),
+        back_stiffness: None,
+        excitation: oned::Excitation::Parametric,
+        ste: None,
+        damping: oned::Damping::Ratio(0.05),
+        backlash: 0.0,
+        torque: TorqueProfile::Constant(100.0),
+        law: oned::MeshLaw::Fdf(law.clone()),
+        friction: None,
+    };
+    let c = model.damping_coefficient() / cos2;
+    let p1 = OnedParams {
+        record: oned::Record {
+            speed: true,
+            ..oned::Record::forces_and_dte()
+        },
+        steps_per_mesh: Some(32.0),
+        ..OnedParams::default()
+    };
+    let r1d = oned::simulate(&model, &sweep, &p1, &Control::none()).unwrap();
+    let params = DynamicsParams {
+        steps_per_mesh: Some(32.0),
+        meshes: vec![MeshLaw {
+            backlash: Some(0.0),
+            damping: Some(MeshDamping::Constant(c)),
+            fdf: Some(law),
+            ..MeshLaw::default()
+        }],
+        probes: vec![Probe::mesh("pair", MeshQuantity::Force)],
+        ..DynamicsParams::default()
+    };
+    let r3d = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
+    assert_eq!(r3d.run.steps, r1d.run.steps);
+    let fs = 100.0 / r1;
+    let cb = cos2.sqrt();
+    let ferr = r1d
+        .mesh_force
+        .iter()
+        .zip(&r3d.probes[0].values)
+        .fold(0.0f64, |a, (x, y)| a.max((x - y * cb).abs()))
+        / fs;
+    let cmp = compare_with_oned(&r1d, &r3d, "pair").unwrap();
+    let (w1, w3) = (cmp.peak_speed_1d.unwrap(), cmp.peak_speed_3d.unwrap());
+    eprintln!(
+        "stiff FDF 1D vs 3D: max |ΔF|/F_static = {ferr:.2e}; {cmp:?}; peak {:.0} vs {:.0} rpm",
+        w1 / RPM,
+        w3 / RPM
+    );
+    assert!(cmp.dynamic_factor_1d > 1.2, "{cmp:?}");
+    assert!(ferr < 1e-2, "{ferr:.3e}");
+    assert!(cmp.difference.abs() < 0.01, "{cmp:?}");
+    assert!((w1 - w3).abs() < 0.01 * w1, "{cmp:?}");
+}
