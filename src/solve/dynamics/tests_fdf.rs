@@ -330,9 +330,9 @@ fn a_stiff_3d_fdf_runup_equals_the_1d_fdf_runup() {
     // (transverse in 1D, converted to the normal in 3D), the same damping coefficient along the
     // transverse line (c_n = c_t/cos² β_b), the same step, each started in its own FDF
     // equilibrium at phase 0. Through the mesh resonance the normal force times cos β_b must be
-    // the 1D force within 1e-2 of the static force, and the peak's force and speed within 1 %
-    // (the linear law's comparison reaches 1e-3 at this stiffness; the FDF's kinks and its start
-    // offset through the mean tangent leave more).
+    // the 1D force within 2e-3 of the static force (the linear law's comparison holds 1e-3 at
+    // this stiffness; what remains is the shafts' compliance in series), the dynamic factor
+    // within 1e-3 and the peak speed within 1 % (measured in the message).
     use crate::solve::oned::{self, OnedModel, OnedParams};
     let (spec, r1, r2) = super::tests_oned::stiff_helical_spec(1e6);
     let sys = super::tests::sys_of(&spec);
@@ -405,7 +405,7 @@ fn a_stiff_3d_fdf_runup_equals_the_1d_fdf_runup() {
         w3 / RPM
     );
     assert!(cmp.dynamic_factor_1d > 1.2, "{cmp:?}");
-    assert!(ferr < 1e-2, "{ferr:.3e}");
-    assert!(cmp.difference.abs() < 0.01, "{cmp:?}");
+    assert!(ferr < 2e-3, "{ferr:.3e}");
+    assert!(cmp.difference.abs() < 1e-3, "{cmp:?}");
     assert!((w1 - w3).abs() < 0.01 * w1, "{cmp:?}");
 }
