@@ -173,7 +173,7 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
         },
         Case {
             name: "dyn3d-runup-paper-fdf",
-            what: "the reduced run-up (modes below 20 kHz) with the force–deflection law (THEORY.md §A.9) of the pair's LTCA STE table at 25–400 N·m against the secant law at 100 N·m: the per-step time ratio FDF/secant, the middle value of 3 interleaved pairs",
+            what: "the reduced run-up (modes below 20 kHz) with the force–deflection law (THEORY.md §A.9) of the pair's LTCA STE table at 25–400 N·m against the secant law at 100 N·m (the aligned pair's STE is proportional to the load: the same physics, a timing case): the per-step time ratio FDF/secant, the middle value of 3 interleaved pairs",
             target: None,
             run: Box::new(|| {
                 let (sys, k) = match paper_system_10mm() {
