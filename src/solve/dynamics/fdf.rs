@@ -17,7 +17,7 @@
 //! **Several meshes** (`solve_many`): each FDF mesh takes the discrete-gradient law of its
 //! potential over the whole step, f̃(r) = 2f̄(r) − fₙ with f̄(r) = (V₊(r) − V₊(rₙ))/(r − rₙ)
 //! (f̄(rₙ) = f₊(rₙ)), continuous and strictly increasing (the chord slope of a convex function),
-//! the linear meshes their trapezoidal branch laws as `super::convex`. The system
+//! and so does every linear spring coupled to them, with its potential ½k·h(r)². The system
 //! δ + C f̃(δ) = d0 is then the gradient of a strictly convex function (each law is separable
 //! and non-decreasing, C⁻¹ − diag κ positive definite), solved by damped Newton from the
 //! previous step's deflections; the energy balance still closes (f̄·Δr + P = ΔV, P = V₊(rₙ) −
@@ -62,10 +62,9 @@ fn seg_at(f: &FdfMesh, c: (usize, usize, f64), b: f64, j: i32) -> RSeg {
     f.seg(j, c, b, 0.0, 0.0)
 }
 
-/// Fill the outputs of FDF mesh `m` from the solved deflection `r`, force `f`, potential `v`,
-/// segment `seg`, average force `fbar`, parametric work `par`; `cross` when the step changed
-/// segment (the carried force is then 2f̄ − fₙ − q).
-#[allow(clippy::too_many_arguments)]
+/// Fill the outputs of FDF mesh `m` from the step's solution `o` (deflection, force,
+/// potential, segment, average force, parametric work; when `o.cross` the carried force is
+/// 2f̄ − fₙ − q), the end segment's slope `slope` (N/m) and the start's force `pf` (N).
 #[inline(always)]
 fn finish(m: &MeshRt, s: &mut MeshStep, slope: f64, a1: f64, o: &contact_pwl::PwlStep, pf: f64) {
     let delta = o.r + s.e;
