@@ -134,46 +134,48 @@ pub(crate) fn prepare(sys: &System, p: &DynamicsParams) -> Result<Prep, Dynamics
             ));
         }
         let torque_ratio = 1.0 / ratio.abs();
-        // The force–deflection law (THEORY.md §A.9) replaces the linear law when given.
-        let k = if let Some(f) = &law.fdf {
-            super::fdf::klaw(&m.name, &law, f, cos2.sqrt(), torque_ratio, t_in, &p.torque)?
-        } else {
-            match &law.stiffness {
-                None => KLaw::Const(m.mesh_stiffness),
-                Some(MeshStiffness::Constant(v)) => {
-                    if !(v.is_finite() && *v > 0.0) {
-                        return Err(law_err(&m.name, "stiffness", *v, "N/m", "> 0 N/m"));
-                    }
-                    KLaw::Const(v * conv)
+        let k = match &law.stiffness {
+            None => KLaw::Const(m.mesh_stiffness),
+            Some(MeshStiffness::Constant(v)) => {
+                if !(v.is_finite() && *v > 0.0) {
+                    return Err(law_err(&m.name, "stiffness", *v, "N/m", "> 0 N/m"));
                 }
-                Some(MeshStiffness::Table(t)) => {
-                    if let Some(i) = t.values.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
-                        return Err(law_err(
-                            &m.name,
-                            "stiffness table value",
-                            t.values[i],
-                            "N/m",
-                            "> 0 N/m",
-                        ));
-                    }
-                    match (t.torque_count(), &p.torque) {
-                        (1, _) => KLaw::Row(t.row(0).iter().map(|v| v * conv).collect()),
-                        (_, None) => KLaw::Row(
-                            t.at_torque(t_in.abs() * torque_ratio)
-                                .iter()
-                                .map(|v| v * conv)
-                                .collect(),
-                        ),
-                        (_, Some(tp)) if tp.is_constant() => KLaw::Row(
-                            t.at_torque(tp.torque(0.0).abs() * torque_ratio)
-                                .iter()
-                                .map(|v| v * conv)
-                                .collect(),
-                        ),
-                        _ => KLaw::Table(scaled(t, conv)),
-                    }
+                KLaw::Const(v * conv)
+            }
+            Some(MeshStiffness::Table(t)) => {
+                if let Some(i) = t.values.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
+                    return Err(law_err(
+                        &m.name,
+                        "stiffness table value",
+                        t.values[i],
+                        "N/m",
+                        "> 0 N/m",
+                    ));
+                }
+                match (t.torque_count(), &p.torque) {
+                    (1, _) => KLaw::Row(t.row(0).iter().map(|v| v * conv).collect()),
+                    (_, None) => KLaw::Row(
+                        t.at_torque(t_in.abs() * torque_ratio)
+                            .iter()
+                            .map(|v| v * conv)
+                            .collect(),
+                    ),
+                    (_, Some(tp)) if tp.is_constant() => KLaw::Row(
+                        t.at_torque(tp.torque(0.0).abs() * torque_ratio)
+                            .iter()
+                            .map(|v| v * conv)
+                            .collect(),
+                    ),
+                    _ => KLaw::Table(scaled(t, conv)),
                 }
             }
+        };
+        // The force–deflection law (THEORY.md §A.9) replaces the linear law when given.
+        let k = match &law.fdf {
+            Some(f) => {
+                super::fdf::klaw(&m.name, &law, f, cos2.sqrt(), torque_ratio, t_in, &p.torque)?
+            }
+            None => k,
         };
         let b = law.backlash.unwrap_or(m.backlash);
         if !(b.is_finite() && b >= 0.0) {
