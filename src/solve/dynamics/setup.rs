@@ -170,6 +170,13 @@ pub(crate) fn prepare(sys: &System, p: &DynamicsParams) -> Result<Prep, Dynamics
                 }
             }
         };
+        // The force–deflection law (THEORY.md §A.9) replaces the linear law when given.
+        let k = match &law.fdf {
+            Some(f) => {
+                super::fdf::klaw(&m.name, &law, f, cos2.sqrt(), torque_ratio, t_in, &p.torque)?
+            }
+            None => k,
+        };
         let b = law.backlash.unwrap_or(m.backlash);
         if !(b.is_finite() && b >= 0.0) {
             return Err(law_err(&m.name, "backlash", b, "m", "≥ 0 m"));
