@@ -28,10 +28,10 @@ let inertia_1d    = param("inertia_1d", 0.0115);      // kg·m², 1D I1 = I2 (0:
 // at the output's end, which holds the load inertia still). 1e4 N·m/rad puts the rig's rolling
 // mode at 45 Hz (mode 1 of the table), below the lowest mesh frequency of the sweep (467 Hz).
 let coupling      = param("coupling", 1e4);
-// Mesh laws side by side: the paper's secant law (eq. 4) and the force–deflection law in 1D;
-// in 3D the secant and the tangent law (the FDF's stiffness about the operating torque) —
-// write "fdf" here when the 3D mesh has the FDF law.
-let law_3d = "tangent";
+// Mesh laws side by side: the paper's secant law (eq. 4) and the force–deflection law (FDF,
+// THEORY §A.9) in both models; "tangent" here runs the 3D model at the FDF's stiffness about
+// the operating torque instead.
+let law_3d = "fdf";
 // The spectrograms' response: "theta_z" (the input's torsion at the pinion, rad) or
 // "tangential" (r_b1·θz, the tangential displacement on the base circle the paper plots, m).
 let sg_of = param("spectrogram_of", "tangential");
