@@ -1,4 +1,5 @@
-//! The benchmark cases of this stage, and (in test builds only) numbers-only test fixtures.
+//! The benchmark cases of this stage, and numbers-only test fixtures (the two-stage train also
+//! serves the 3D benchmarks of several meshes; the rest are built in test builds only).
 //!
 //! The benchmark builds the crate's one paper gearbox, `crate::examples::paper_gearbox`.
 //!
@@ -11,12 +12,9 @@
 //! They are not the paper's gearbox (that one has 5e8 N/m bearings and the LTCA stiffness).
 
 use crate::bench::Case;
-#[cfg(test)]
 use crate::material::Material;
-#[cfg(test)]
 use crate::model::*;
 
-#[cfg(test)]
 /// Gear blank as a steel disk: (mass kg, polar kg·m², diametral kg·m²) of outer radius `r`,
 /// bore radius `rb`, width `b` (m).
 pub fn disk_blank(r: f64, rb: f64, b: f64, rho: f64) -> (f64, f64, f64) {
@@ -26,7 +24,6 @@ pub fn disk_blank(r: f64, rb: f64, b: f64, rho: f64) -> (f64, f64, f64) {
     (m, ip, id)
 }
 
-#[cfg(test)]
 /// The paper's helical pair as fixture mesh numbers: z 28/53, m_n 3.175 mm, α_n 20°, β 20°, x = 0.
 /// Returns (mesh spec, pitch radius 1, pitch radius 2) for a given ψ (rad) and gear names.
 pub fn fixture_mesh(
@@ -63,7 +60,6 @@ pub fn fixture_mesh(
     (spec, r1, r2)
 }
 
-#[cfg(test)]
 fn gear(name: &str, shaft: &str, pos: f64, r: f64) -> GearMount {
     let (m, ip, id) = disk_blank(r, 0.010, 0.026, 7850.0);
     GearMount {
@@ -77,7 +73,6 @@ fn gear(name: &str, shaft: &str, pos: f64, r: f64) -> GearMount {
     }
 }
 
-#[cfg(test)]
 fn bearings_for(shaft: &str, len: f64) -> Vec<BearingSpec> {
     let mut a = BearingSpec::radial(&format!("{shaft}-A"), shaft, 0.0, 1e9);
     a.axial = 1e8;
@@ -111,7 +106,6 @@ pub fn fixture_gearbox(element_length: f64) -> GearboxSpec {
     }
 }
 
-#[cfg(test)]
 /// A two-stage fixture: input → intermediate (ψ = 0) → output (ψ = 60°), the paper's pair twice,
 /// shafts 120/200/120 mm meshed to `element_length` (m).
 pub fn fixture_two_stage(element_length: f64) -> GearboxSpec {

@@ -94,10 +94,177 @@ fn note(sys: &System, r: &super::DynamicsResults) -> String {
     )
 }
 
+/// Structural damping variants of the damped-step benchmark.
+#[derive(Clone, Copy, PartialEq)]
+enum Damping {
+    /// The System's own C (the bearings' dampers only: none in these models).
+    None,
+    /// Modal ζ = 0.02 on the modes below 1/(10Δt) (the low-rank term of the full model).
+    Modal,
+    /// Rayleigh C = αM + βK0 (α = 10 1/s, β = 1e-7 s), banded: inside the factored matrix.
+    Rayleigh,
+}
+
+/// Time per step (s) and the count of damped modes of a full-model run of `sys` over `sweep`
+/// at the paper's step of 32 per mesh period at 15000 rpm.
+fn damped_step(
+    sys: &System,
+    k: &PhaseTable,
+    sweep: &SpeedProfile,
+    top_rpm: f64,
+    damping: Damping,
+) -> Result<(f64, String), String> {
+    let mut sys = sys.clone();
+    let mut p = paper_params(&sys, k, Reduction::Full);
+    p.meshes = vec![p.meshes[0].clone(); sys.meshes.len()];
+    p.probes = super::probes::default_probes(&sys);
+    p.steps_per_mesh = Some(32.0 * 15000.0 / top_rpm);
+    match damping {
+        Damping::None => {}
+        Damping::Modal => p.damping = super::DampingModel::Modal { ratio: 0.02 },
+        Damping::Rayleigh => {
+            sys.damping = super::setup::combine(
+                sys.n_dof,
+                &[
+                    (&sys.damping, 1.0),
+                    (&sys.mass, 10.0),
+                    (&sys.stiffness, 1e-7),
+                ],
+            )
+        }
+    }
+    let r =
+        simulate(&sys, sweep, &p, &crate::control::Control::none()).map_err(|e| e.to_string())?;
+    Ok((
+        r.timings.stepping / r.run.steps.max(1) as f64,
+        r.reduction.description,
+    ))
+}
+
+/// The damped-step benchmark note: per model, the medians of 3 interleaved per-step ratios
+/// modal/undamped and Rayleigh/undamped (issue 19: ≤ 1.3×), with the load before and after.
+fn damped_note() -> String {
+    let load0 = crate::fe::examples::load_average();
+    let mut out = Vec::new();
+    let two_stage = |el: f64| -> Result<(System, PhaseTable), String> {
+        let (_, k) = paper_system(el)?;
+        let sys = crate::fe::assemble(&crate::fe::examples::fixture_two_stage(el))
+            .map_err(|e| e.to_string())?;
+        Ok((sys, k))
+    };
+    let models: [(&str, Result<(System, PhaseTable), String>); 3] = [
+        ("paper 10 mm", paper_system(10.0 * MM)),
+        ("paper 1.25 mm", paper_system(1.25 * MM)),
+        ("two-stage 10 mm (2 meshes)", two_stage(10.0 * MM)),
+    ];
+    let sweep = SpeedProfile::Runup {
+        from: 1000.0 * RPM,
+        to: 1070.0 * RPM,
+        duration: 0.05,
+    };
+    for (name, model) in models {
+        let (sys, k) = match model {
+            Ok(m) => m,
+            Err(e) => return format!("error: {e}"),
+        };
+        let (mut modal, mut rayleigh) = (Vec::new(), Vec::new());
+        let (mut last, mut what) = ((0.0, 0.0, 0.0), String::new());
+        for _ in 0..3 {
+            let mut t = [0.0; 3];
+            for (ti, d) in t
+                .iter_mut()
+                .zip([Damping::None, Damping::Modal, Damping::Rayleigh])
+            {
+                match damped_step(&sys, &k, &sweep, 1070.0, d) {
+                    Ok((s, desc)) => {
+                        *ti = s;
+                        if d == Damping::Modal {
+                            what = desc;
+                        }
+                    }
+                    Err(e) => return format!("error: {e}"),
+                }
+            }
+            modal.push(t[1] / t[0]);
+            rayleigh.push(t[2] / t[0]);
+            last = (t[0], t[1], t[2]);
+        }
+        modal.sort_by(f64::total_cmp);
+        rayleigh.sort_by(f64::total_cmp);
+        out.push(format!(
+            "{name}: modal/undamped {:.2}× ({:.2}–{:.2}), Rayleigh/undamped {:.2}× ({:.2}–{:.2}); last {:.2} / {:.2} / {:.2} µs/step ({what})",
+            modal[1], modal[0], modal[2], rayleigh[1], rayleigh[0], rayleigh[2],
+            1e6 * last.0, 1e6 * last.1, 1e6 * last.2
+        ));
+    }
+    format!(
+        "{}; load {load0} → {}",
+        out.join("; "),
+        crate::fe::examples::load_average()
+    )
+}
+
+/// The probe-cost benchmark note: stepping time of the reduced run-up with the bench's 5 probes
+/// recorded at every step and with one sample per run, 3 interleaved pairs.
+fn probes_note() -> String {
+    let load0 = crate::fe::examples::load_average();
+    let (sys, k) = match paper_system_10mm() {
+        Ok(s) => s,
+        Err(e) => return format!("error: {e}"),
+    };
+    let sweep = SpeedProfile::Runup {
+        from: 1000.0 * RPM,
+        to: 3800.0 * RPM,
+        duration: 2.0,
+    };
+    let mut with = paper_params(sys, k, Reduction::Cutoff(20_000.0));
+    with.steps_per_mesh = Some(32.0 * 15000.0 / 3800.0);
+    let mut without = with.clone();
+    let run = |p: &DynamicsParams| -> Result<(f64, usize), String> {
+        let r = simulate(sys, &sweep, p, &crate::control::Control::none())
+            .map_err(|e| e.to_string())?;
+        Ok((r.timings.stepping, r.run.steps))
+    };
+    let steps = match run(&with) {
+        Ok(r) => r.1,
+        Err(e) => return format!("error: {e}"),
+    };
+    without.every = steps;
+    let mut shares = Vec::new();
+    let mut last = (0.0, 0.0);
+    for _ in 0..3 {
+        let (a, b) = match (run(&with), run(&without)) {
+            (Ok(a), Ok(b)) => (a.0, b.0),
+            (Err(e), _) | (_, Err(e)) => return format!("error: {e}"),
+        };
+        shares.push((a - b) / a);
+        last = (a, b);
+    }
+    shares.sort_by(f64::total_cmp);
+    format!(
+        "{steps} steps; probes' share of the stepping {:.1} % (median; {:.1}–{:.1} %); last pair {:.3} s with, {:.3} s without ({:.3} / {:.3} µs/step); load {load0} → {}",
+        100.0 * shares[1], 100.0 * shares[0], 100.0 * shares[2], last.0, last.1,
+        1e6 * last.0 / steps as f64, 1e6 * last.1 / steps as f64,
+        crate::fe::examples::load_average()
+    )
+}
+
 /// Benchmark cases: the paper's 3D run-up, full and reduced, and the growth with DOF count.
 pub fn bench_cases() -> Vec<crate::bench::Case> {
     use crate::bench::Case;
     vec![
+        Case {
+            name: "dyn3d-probes-reduced",
+            what: "the reduced paper run-up's first 2 s (1000→3800 rpm, the paper's step) with its 5 probes at every step against one sample per run: the probes' share of the stepping, median of 3 interleaved pairs (issue 19: ≤ 10 %)",
+            target: None,
+            run: Box::new(probes_note),
+        },
+        Case {
+            name: "dyn3d-damped-full",
+            what: "full-model step with modal damping (ζ = 0.02 on the modes below 1/(10Δt), low-rank) and with Rayleigh damping (banded) against the undamped step: paper gearbox at 10 and 1.25 mm elements (156, 1164 DOFs) and the two-stage train (2 meshes), 0.05 s of run-up at the paper's step, medians of 3 interleaved per-step ratios (issue 19: ≤ 1.3×)",
+            target: None,
+            run: Box::new(damped_note),
+        },
         Case {
             name: "dyn3d-runup-paper-full",
             what: "3D run-up 1000→15000 rpm in 10 s, paper gearbox (crate::examples, 10 mm elements), LTCA k(φ), 32 steps/mesh, 5 probes",

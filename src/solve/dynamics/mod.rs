@@ -72,6 +72,7 @@ mod audit;
 mod bench;
 mod convex;
 mod crossing;
+mod lanes;
 mod laws;
 pub mod newmark;
 mod plan;
@@ -346,6 +347,8 @@ mod tests_energy;
 mod tests_more;
 #[cfg(test)]
 mod tests_oned;
+#[cfg(test)]
+mod tests_perf;
 #[cfg(test)]
 mod tests_run;
 #[cfg(test)]

@@ -270,9 +270,8 @@ fn step_loop(
         let s = plan.scale_at(t);
         let tq = plan.input_torque_at(t);
         // (x̃, ṽ) were formed at the end of the previous step.
-        space.residual(s, &xt, &vt, &mut y, &mut scr, &mut audit.cv);
+        space.step_solve(s, &xt, &vt, &mut y, &mut scr, &mut audit.cv);
         audit.after_residual(step, &v, &scr);
-        space.solve(&mut y, &mut scr);
         // The slices of one mesh share its phase, law and excitation (THEORY.md §D.6): evaluate
         // them once, on the first slice.
         let laws = if sliced { 1 } else { nm };
@@ -387,10 +386,14 @@ fn step_loop(
             let vals = &mut rec.values;
             if recordings & PROBE_TIMING_MASK == 0 {
                 let tp = Instant::now();
-                record(&rec.taps, meshes, &steps, space, &x, &v, &acc, vals);
+                record(
+                    &rec.taps, meshes, &steps, space, &x, &v, &acc, vals, rec.plain,
+                );
                 probe_time += (PROBE_TIMING_MASK + 1) as f64 * tp.elapsed().as_secs_f64();
             } else {
-                record(&rec.taps, meshes, &steps, space, &x, &v, &acc, vals);
+                record(
+                    &rec.taps, meshes, &steps, space, &x, &v, &acc, vals, rec.plain,
+                );
             }
             rec.speed.push(w);
         }

@@ -392,6 +392,8 @@ pub(super) struct Recording {
     pub speed: Vec<f64>,
     /// Per-mesh-cycle envelopes, one recorder per mesh.
     pub envelopes: Vec<EnvelopeRecorder>,
+    /// Record with the serial sums (test builds' cross-check; false otherwise).
+    pub plain: bool,
 }
 
 impl Recording {
@@ -430,7 +432,21 @@ impl Recording {
             .collect();
         let (_, w0, _) = SpeedClock::new(plan.sweep).at(0.0);
         let (x, v, acc) = (&init.x, &init.v, &init.acc);
-        record(&taps, meshes, &init.steps, space, x, v, acc, &mut values);
+        #[cfg(test)]
+        let plain = super::probes::PLAIN_PROBES.with(|p| p.get());
+        #[cfg(not(test))]
+        let plain = false;
+        record(
+            &taps,
+            meshes,
+            &init.steps,
+            space,
+            x,
+            v,
+            acc,
+            &mut values,
+            plain,
+        );
         speed.push(w0);
         // Envelopes: capacity for every cycle of the run, so the loop never reallocates.
         let theta_total = SpeedClock::new(plan.sweep).at(plan.sweep.duration()).0;
@@ -456,6 +472,7 @@ impl Recording {
             values,
             speed,
             envelopes,
+            plain,
         }
     }
 }

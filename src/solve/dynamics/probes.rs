@@ -23,6 +23,7 @@
 //! Every probe except the mesh ones and the energy is a linear functional of (q, q̇, q̈), so in a
 //! reduced basis it is projected once (ℓ_r = Φᵀℓ) and costs r multiply-adds per sample.
 
+use super::lanes;
 use super::laws::{MeshRt, MeshStep};
 use super::space::{apply, Space};
 use super::DynamicsError;
@@ -516,7 +517,16 @@ pub(crate) fn record(
     v: &[f64],
     a: &[f64],
     rec: &mut [Vec<f64>],
+    plain: bool,
 ) {
+    // `plain`: the serial sums of the functionals (test builds' cross-check of the kernels).
+    let ap = |l: &[(usize, f64)], x: &[f64]| {
+        if plain {
+            apply(l, x)
+        } else {
+            lanes::apply(l, x)
+        }
+    };
     for (tap, out) in taps.iter().zip(rec.iter_mut()) {
         let val = match tap {
             Tap::Mesh(j, q) => {
@@ -525,7 +535,7 @@ pub(crate) fn record(
                     MeshQuantity::Force => st.total,
                     MeshQuantity::ElasticForce => st.elastic,
                     MeshQuantity::Deflection => st.delta,
-                    MeshQuantity::Dte => apply(&meshes[*j].dte, x),
+                    MeshQuantity::Dte => ap(&meshes[*j].dte, x),
                     MeshQuantity::Stiffness => st.k,
                     MeshQuantity::Phase => st.phase,
                     MeshQuantity::Contact => st.state as f64,
@@ -548,7 +558,10 @@ pub(crate) fn record(
                 a: la,
             } => {
                 // The physical acceleration: the recursion's plus M⁻¹g·q per mesh (§E.4).
-                let mut val = apply(lx, x) + apply(lv, v) + apply(la, a);
+                // Four partial sums per functional (`lanes`): a reduced basis gives a functional
+                // an entry for nearly every coordinate, and one serial chain per probe was most
+                // of the recording's cost.
+                let mut val = ap(lx, x) + ap(lv, v) + ap(la, a);
                 if !la.is_empty() {
                     for (m, st) in meshes.iter().zip(steps) {
                         if st.q != 0.0 {
@@ -568,6 +581,12 @@ pub(crate) fn record(
         };
         out.push(val);
     }
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Test builds: recordings set up on this thread use the serial sums.
+    pub(crate) static PLAIN_PROBES: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 /// A quantity of the slice springs `steps` (from index `start` of `meshes`) of one mesh of half

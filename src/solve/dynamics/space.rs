@@ -4,6 +4,7 @@
 //! effective matrix A = K + a0 M + a1 C, and linear functionals (sparse index/value lists) for
 //! every mesh deflection and probe.
 
+use super::lanes;
 use super::skyline::Skyline;
 use faer::sparse::SparseColMat;
 
@@ -203,6 +204,58 @@ pub(crate) struct LowRank {
     pub z: Vec<Vec<f64>>,
     /// P, r×r row-major.
     pub p: Vec<f64>,
+    /// P column-major, for the step's column sweeps.
+    pub p_cols: Vec<f64>,
+    /// −S = −UᵀZ, column-major (r×r): the Woodbury data of the damping force's own solve.
+    pub s_cols: Vec<f64>,
+    /// The step takes the plain two-pass form ([`Space::residual`] then [`Space::solve`], serial
+    /// sums) instead of the fused one (test builds set it to cross-check the two).
+    pub plain: bool,
+}
+
+impl LowRank {
+    /// The fused step's correction (see [`Space::step_solve`]): from y = y_b and ṽ, leaves
+    /// y = y_b − Z (t + P (Uᵀy_b − S t)) and t = D Uᵀṽ in `scratch[..m]`.
+    fn correct(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: `correct_avx` only needs AVX, which the CPU has (checked just above).
+            unsafe { self.correct_avx(v, y, scratch) };
+            return;
+        }
+        self.correct_lanes(v, y, scratch);
+    }
+
+    /// [`LowRank::correct`] compiled for AVX: the same operations in the same order (no fused
+    /// multiply-add), so the same numbers, four lanes per instruction instead of two.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx")]
+    fn correct_avx(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
+        self.correct_lanes(v, y, scratch);
+    }
+
+    /// The body of [`LowRank::correct`].
+    #[inline(always)]
+    fn correct_lanes(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
+        let m = self.u.len();
+        let (t, rest) = scratch.split_at_mut(m);
+        let (c, rest) = rest.split_at_mut(m);
+        let w = &mut rest[..m];
+        for (((tj, cj), u), d) in t.iter_mut().zip(c.iter_mut()).zip(&self.u).zip(&self.d) {
+            let (uv, uy) = lanes::dot2(u, v, y);
+            (*tj, *cj) = (d * uv, uy);
+        }
+        lanes::add_columns(c, &self.s_cols, t);
+        w.copy_from_slice(t);
+        lanes::add_columns(w, &self.p_cols, c);
+        lanes::sub_combination(y, &self.z, w);
+    }
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Test builds: low-rank damping set up on this thread steps in the plain form.
+    pub(crate) static PLAIN_LOWRANK: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 impl Space {
@@ -244,6 +297,42 @@ impl Space {
                 r.iter_mut().zip(u).for_each(|(ri, ui)| *ri -= t * ui);
             }
         }
+    }
+
+    /// The step's solve y = A⁻¹(s·F − K x̃ − C ṽ), modal damping included; `scratch` is left
+    /// holding dᵢ·uᵢᵀṽ in its first values and `cv` C ṽ without the modal part, as after
+    /// [`Space::residual`] (for the energy audit).
+    ///
+    /// With modal damping C_m = U D Uᵀ the fused form (THEORY.md §E.1, "Modal damping in the
+    /// step") solves without the modal term on the right and corrects once:
+    /// y_b = A_b⁻¹ r_b, t = D Uᵀṽ, y = y_b − Z (t + P (Uᵀy_b − S t)) with S = UᵀZ — one pass over
+    /// U (two products at once) and one over Z, where the plain form makes three over U.
+    #[inline(never)]
+    pub(crate) fn step_solve(
+        &self,
+        s: f64,
+        x: &[f64],
+        v: &[f64],
+        y: &mut [f64],
+        scratch: &mut [f64],
+        cv: &mut [f64],
+    ) {
+        let Some(lr) = &self.lowrank else {
+            self.residual(s, x, v, y, scratch, cv);
+            self.solve(y, scratch);
+            return;
+        };
+        let m = lr.u.len();
+        if lr.plain {
+            self.residual(s, x, v, y, scratch, cv);
+            scratch.copy_within(..m, 2 * m);
+            self.solve(y, scratch);
+            scratch.copy_within(2 * m..3 * m, 0);
+            return;
+        }
+        self.op.residual(s, &self.force, x, v, y, cv);
+        self.solver.solve_in_place(y);
+        lr.correct(v, y, scratch);
     }
 
     /// y ← A⁻¹y with the modal-damping Woodbury correction (scratch: 2 values per damped mode).
@@ -298,7 +387,7 @@ impl Space {
         } else {
             0
         };
-        dense.max(self.lowrank.as_ref().map_or(0, |l| 2 * l.u.len()))
+        dense.max(self.lowrank.as_ref().map_or(0, |l| 3 * l.u.len()))
     }
 
     /// Keep the explicit inverse of A for small dense spaces (a reduced basis): the solve becomes
@@ -343,7 +432,23 @@ impl Space {
         let mut inv = faer::Mat::<f64>::identity(m, m);
         faer::linalg::solvers::Solve::solve_in_place(&llt, inv.as_mut());
         let p = (0..m * m).map(|k| inv[(k / m, k % m)]).collect();
-        self.lowrank = Some(LowRank { u, d, z, p });
+        let p_cols = (0..m * m).map(|k| inv[(k % m, k / m)]).collect();
+        let s_cols = (0..m * m)
+            .map(|k| -lanes::dot(&u[k % m], &z[k / m]))
+            .collect();
+        #[cfg(test)]
+        let plain = PLAIN_LOWRANK.with(|p| p.get());
+        #[cfg(not(test))]
+        let plain = false;
+        self.lowrank = Some(LowRank {
+            u,
+            d,
+            z,
+            p,
+            p_cols,
+            s_cols,
+            plain,
+        });
         Ok(())
     }
 }

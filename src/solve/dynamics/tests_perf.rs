@@ -1,0 +1,142 @@
+//! The fast kernels of the 3D step against the plain forms they replace (issue 19): the fused
+//! modal-damping step (`Space::step_solve`, THEORY.md §E.1 "Modal damping in the step") against
+//! the two-pass residual-then-Woodbury form with serial sums, and the probes' multi-accumulator
+//! functionals against the serial ones. The same algebra in another order, so the runs agree to
+//! roundoff.
+
+use super::space::PLAIN_LOWRANK;
+use super::*;
+use crate::control::Control;
+use crate::sweep::SpeedProfile;
+use crate::units::{MM, RPM};
+
+/// Largest |a − b| over the series, relative to the largest |a| (1 where a is all zero).
+fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let scale = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let d = a
+        .iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    d / if scale > 0.0 { scale } else { 1.0 }
+}
+
+/// A run of `sys` with `params`, with the plain forms when `plain`.
+fn run(
+    sys: &crate::fe::System,
+    sweep: &SpeedProfile,
+    params: &DynamicsParams,
+    plain: bool,
+) -> DynamicsResults {
+    PLAIN_LOWRANK.with(|p| p.set(plain));
+    super::probes::PLAIN_PROBES.with(|p| p.set(plain));
+    let r = simulate(sys, sweep, params, &Control::none());
+    PLAIN_LOWRANK.with(|p| p.set(false));
+    super::probes::PLAIN_PROBES.with(|p| p.set(false));
+    r.unwrap()
+}
+
+/// Probes of motion at the input shaft's gear (velocity, acceleration) and its torque: linear
+/// functionals of (q, q̇, q̈).
+fn motion_probes(sys: &crate::fe::System) -> Vec<Probe> {
+    let mut p = probes::default_probes(sys);
+    p.push(Probe::Node {
+        shaft: "input".into(),
+        position: 40.0 * MM,
+        dof: Dof::Uy,
+        kind: MotionKind::Velocity,
+    });
+    p.push(Probe::Node {
+        shaft: "input".into(),
+        position: 40.0 * MM,
+        dof: Dof::ThetaZ,
+        kind: MotionKind::Acceleration,
+    });
+    p.push(Probe::Section {
+        shaft: "input".into(),
+        position: 20.0 * MM,
+        component: SectionComponent::Torque,
+    });
+    p
+}
+
+/// Full model with modal damping ζ = 0.03 on the modes below 1/(10Δt), one mesh (156 DOFs, 30-odd
+/// damped modes) and the two-stage train (two meshes), a run-up from the static state
+/// through 4000 steps: the fused step against the plain one. Every step adds roundoff of the
+/// order of 1e-16 of the state and the damped linear dynamics do not amplify it, so the probe
+/// series agree to 1e-12 of their largest value (observed: ~1e-14).
+#[test]
+fn fused_modal_damping_step_equals_the_plain_form_to_roundoff() {
+    let sweep = SpeedProfile::Runup {
+        from: 4000.0 * RPM,
+        to: 6000.0 * RPM,
+        duration: 4000.0 / (32.0 * 28.0 * 6000.0 / 60.0),
+    };
+    let one = paper_gearbox_system();
+    let two = crate::fe::assemble(&crate::fe::examples::fixture_two_stage(10.0 * MM)).unwrap();
+    for sys in [one, two] {
+        let law = MeshLaw {
+            damping: Some(MeshDamping::Ratio(0.05)),
+            ..MeshLaw::table(paper_stiffness_table())
+        };
+        let params = DynamicsParams {
+            meshes: vec![law; sys.meshes.len()],
+            probes: motion_probes(&sys),
+            damping: DampingModel::Modal { ratio: 0.03 },
+            steps_per_mesh: Some(32.0),
+            ..DynamicsParams::default()
+        };
+        let (fast, plain) = (
+            run(&sys, &sweep, &params, false),
+            run(&sys, &sweep, &params, true),
+        );
+        assert!(
+            fast.reduction.description.contains("modal damping"),
+            "{}",
+            fast.reduction.description
+        );
+        assert!(fast.run.steps >= 4000, "{}", fast.run.steps);
+        for (a, b) in fast.probes.iter().zip(&plain.probes) {
+            let d = rel_diff(&b.values, &a.values);
+            eprintln!(
+                "{} meshes, {}: fused vs plain {d:.2e}",
+                sys.meshes.len(),
+                a.name
+            );
+            assert!(d < 1e-12, "{}: {d:e}", a.name);
+        }
+        // The energy audit's damping loss is the same quantity (1e-12 of it, the same reason).
+        let (ea, eb) = (fast.run.energy.dissipated, plain.run.energy.dissipated);
+        assert!((ea - eb).abs() <= 1e-12 * eb.abs(), "{ea:e} {eb:e}");
+        assert!(eb > 0.0);
+    }
+}
+
+/// The reduced paper run-up's probes (the mesh ones, the DTE, node velocity and acceleration, a
+/// section torque) with the four-accumulator functionals against the serial sums: the same
+/// products summed in another order, ≤ ~30 roundings of terms no larger than the value's scale,
+/// so 1e-12 of each series' largest value; the probes that are no functional are bitwise equal.
+#[test]
+fn probe_kernels_record_the_plain_values() {
+    let sys = paper_gearbox_system();
+    let sweep = SpeedProfile::Runup {
+        from: 1000.0 * RPM,
+        to: 3000.0 * RPM,
+        duration: 0.02,
+    };
+    let mut params = paper_params(Reduction::Cutoff(20_000.0));
+    params.probes = motion_probes(&sys);
+    let (fast, plain) = (
+        run(&sys, &sweep, &params, false),
+        run(&sys, &sweep, &params, true),
+    );
+    for (a, b) in fast.probes.iter().zip(&plain.probes) {
+        let d = rel_diff(&b.values, &a.values);
+        eprintln!("{}: four lanes vs serial {d:.2e}", a.name);
+        assert!(d < 1e-12, "{}: {d:e}", a.name);
+    }
+    assert_eq!(
+        fast.probes[0].values, plain.probes[0].values,
+        "the mesh force is no functional"
+    );
+}
