@@ -100,40 +100,37 @@ impl ModalResults {
     }
 }
 
-/// The lowest natural modes of `sys` with mean mesh stiffness.
-pub fn modes(sys: &System, params: &ModalParams) -> Result<ModalResults, FeError> {
-    let mut k = sys.stiffness_with_mean_mesh();
-    let nr = sys.rigid_modes.len();
-    let mut mphi = vec![0.0; sys.n_dof];
-    if nr > 0 {
-        // Lift the allowed rigid modes to λ = κ: K' = K + κ Σ (Mφ_r)(Mφ_r)ᵀ leaves every
-        // elastic mode (M-orthogonal to φ_r) unchanged. Without it the shift-inverted
-        // operator's norm would be 1/|σ| and modes far above 1 Hz would lose accuracy.
-        let mut t = triplets_of(&k);
-        for r in &sys.rigid_modes {
-            mul_vec(&sys.mass, r, &mut mphi);
-            let g: Vec<(usize, f64)> = mphi
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| **v != 0.0)
-                .map(|(i, v)| (i, *v))
-                .collect();
-            add_rank_one(&mut t, &g, RIGID_LIFT);
-        }
-        k = from_triplets(sys.n_dof, &t);
+/// `k` with the allowed rigid modes φ_r of `sys` lifted to λ = (2π·100 Hz)² (rad²/s²):
+/// K' = K + κ Σ (Mφ_r)(Mφ_r)ᵀ leaves every elastic mode (M-orthogonal to φ_r) unchanged. Without
+/// it the shift-inverted operator's norm would be 1/|σ| and modes far above 1 Hz would lose
+/// accuracy (THEORY.md §G.1). `k` itself when there is no rigid mode.
+pub(crate) fn lift_rigid(
+    sys: &System,
+    k: faer::sparse::SparseColMat<usize, f64>,
+) -> faer::sparse::SparseColMat<usize, f64> {
+    if sys.rigid_modes.is_empty() {
+        return k;
     }
-    let use_dense = match params.method {
-        EigenMethod::Dense => true,
-        EigenMethod::Krylov => false,
-        EigenMethod::Auto => sys.n_dof <= 400,
-    };
-    let want = (params.count + nr).min(sys.n_dof);
-    let solved = if use_dense {
-        dense_modes(&to_dense(&k), &to_dense(&sys.mass), want)?
-    } else {
-        krylov_modes(&k, &sys.mass, want, params.tolerance)?
-    };
-    // the exact rigid modes first (λ = 0), then the elastic ones without the lifted rigid modes
+    let mut mphi = vec![0.0; sys.n_dof];
+    let mut t = triplets_of(&k);
+    for r in &sys.rigid_modes {
+        mul_vec(&sys.mass, r, &mut mphi);
+        let g: Vec<(usize, f64)> = mphi
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| **v != 0.0)
+            .map(|(i, v)| (i, *v))
+            .collect();
+        add_rank_one(&mut t, &g, RIGID_LIFT);
+    }
+    from_triplets(sys.n_dof, &t)
+}
+
+/// The eigenpairs of a [`lift_rigid`] stiffness as those of the unlifted one: the exact rigid
+/// modes first (λ = 0), then the `solved` modes that are not lifted rigid ones (M-projection on
+/// the rigid span ≤ 1/2), at most `count` in all.
+pub(crate) fn with_exact_rigid(sys: &System, solved: EigenPairs, count: usize) -> EigenPairs {
+    let mut mphi = vec![0.0; sys.n_dof];
     let mut pairs = EigenPairs::default();
     for r in &sys.rigid_modes {
         pairs.values.push(0.0);
@@ -146,11 +143,30 @@ pub fn modes(sys: &System, params: &ModalParams) -> Result<ModalResults, FeError
             .iter()
             .map(|r| r.iter().zip(&mphi).map(|(a, b)| a * b).sum::<f64>().powi(2))
             .sum();
-        if proj <= 0.5 && pairs.values.len() < params.count.min(sys.n_dof) {
+        if proj <= 0.5 && pairs.values.len() < count.min(sys.n_dof) {
             pairs.values.push(lam);
             pairs.vectors.push(v);
         }
     }
+    pairs
+}
+
+/// The lowest natural modes of `sys` with mean mesh stiffness.
+pub fn modes(sys: &System, params: &ModalParams) -> Result<ModalResults, FeError> {
+    let k = lift_rigid(sys, sys.stiffness_with_mean_mesh());
+    let nr = sys.rigid_modes.len();
+    let use_dense = match params.method {
+        EigenMethod::Dense => true,
+        EigenMethod::Krylov => false,
+        EigenMethod::Auto => sys.n_dof <= 400,
+    };
+    let want = (params.count + nr).min(sys.n_dof);
+    let solved = if use_dense {
+        dense_modes(&to_dense(&k), &to_dense(&sys.mass), want)?
+    } else {
+        krylov_modes(&k, &sys.mass, want, params.tolerance)?
+    };
+    let pairs = with_exact_rigid(sys, solved, params.count);
     let mut mphi = vec![0.0; sys.n_dof];
     let modes = pairs
         .values

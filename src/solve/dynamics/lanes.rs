@@ -28,29 +28,53 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     fold(s)
 }
 
-/// (Σ uᵢaᵢ, Σ uᵢbᵢ) in one pass over `u` (eight partial sums each).
+/// (Uᵀa, Uᵀb) into `ta`, `tb` (length m) for U stored by rows: `ut` is n×m row-major, row i
+/// holding the m values of coordinate i. Element-wise over the m accumulators (no reduction
+/// chain: the loop vectoriser uses the widest lanes), four rows per pass over them.
 #[inline(always)]
-pub(crate) fn dot2(u: &[f64], a: &[f64], b: &[f64]) -> (f64, f64) {
-    let n = u.len().min(a.len()).min(b.len());
-    let (u, a, b) = (&u[..n], &a[..n], &b[..n]);
-    let (mut s, mut t) = ([0.0f64; LANES], [0.0f64; LANES]);
-    let (cu, ca, cb) = (
-        u.chunks_exact(LANES),
-        a.chunks_exact(LANES),
-        b.chunks_exact(LANES),
-    );
-    let (ru, ra, rb) = (cu.remainder(), ca.remainder(), cb.remainder());
-    for ((x, y), z) in cu.zip(ca).zip(cb) {
-        for l in 0..LANES {
-            s[l] += x[l] * y[l];
-            t[l] += x[l] * z[l];
+pub(crate) fn rows_t_mul2(
+    ut: &[f64],
+    m: usize,
+    a: &[f64],
+    b: &[f64],
+    ta: &mut [f64],
+    tb: &mut [f64],
+) {
+    let (ta, tb) = (&mut ta[..m], &mut tb[..m]);
+    ta.fill(0.0);
+    tb.fill(0.0);
+    if m == 0 {
+        return;
+    }
+    let n = a.len().min(b.len()).min(ut.len() / m);
+    let blocks = n / 4;
+    for (k, rows) in ut[..4 * blocks * m].chunks_exact(4 * m).enumerate() {
+        let i = 4 * k;
+        let (r0, rest) = rows.split_at(m);
+        let (r1, rest) = rest.split_at(m);
+        let (r2, r3) = rest.split_at(m);
+        let (a0, a1, a2, a3) = (a[i], a[i + 1], a[i + 2], a[i + 3]);
+        let (b0, b1, b2, b3) = (b[i], b[i + 1], b[i + 2], b[i + 3]);
+        let lanes = ta
+            .iter_mut()
+            .zip(tb.iter_mut())
+            .zip(r0)
+            .zip(r1)
+            .zip(r2)
+            .zip(r3);
+        for (((((x, y), &u0), &u1), &u2), &u3) in lanes {
+            *x += (u0 * a0 + u1 * a1) + (u2 * a2 + u3 * a3);
+            *y += (u0 * b0 + u1 * b1) + (u2 * b2 + u3 * b3);
         }
     }
-    for (l, ((x, y), z)) in ru.iter().zip(ra).zip(rb).enumerate() {
-        s[l] += x * y;
-        t[l] += x * z;
+    for i in 4 * blocks..n {
+        let row = &ut[i * m..(i + 1) * m];
+        let (ai, bi) = (a[i], b[i]);
+        for ((x, y), &u) in ta.iter_mut().zip(tb.iter_mut()).zip(row) {
+            *x += u * ai;
+            *y += u * bi;
+        }
     }
-    (fold(s), fold(t))
 }
 
 /// y ← y − Σⱼ wⱼ zⱼ, four vectors per pass over y (each yᵢ loaded and stored once per four).
@@ -130,16 +154,10 @@ mod tests {
     #[test]
     fn kernels_equal_the_serial_sums_to_roundoff() {
         for n in [0usize, 1, 7, 8, 9, 15, 17, 156, 1164] {
-            let (a, b, u) = (values(n, 1), values(n, 2), values(n, 3));
+            let (a, b) = (values(n, 1), values(n, 2));
             let serial: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
             let scale: f64 = a.iter().zip(&b).map(|(x, y)| (x * y).abs()).sum::<f64>() + 1e-300;
             assert!((dot(&a, &b) - serial).abs() <= 1e-14 * scale, "n = {n}");
-            let (p, q) = dot2(&u, &a, &b);
-            let sp: f64 = u.iter().zip(&a).map(|(x, y)| x * y).sum();
-            let sq: f64 = u.iter().zip(&b).map(|(x, y)| x * y).sum();
-            assert!(
-                (p - sp).abs() <= 1e-14 * (scale + 1.0) && (q - sq).abs() <= 1e-14 * (scale + 1.0)
-            );
             for m in [1usize, 3, 4, 5, 9] {
                 let z: Vec<Vec<f64>> = (0..m).map(|j| values(n, 10 + j as u64)).collect();
                 let w = values(m, 99);
@@ -166,6 +184,22 @@ mod tests {
             let serial: f64 = l.iter().map(|&(i, v)| v * x[i]).sum();
             // n ≤ 157 terms of size ≤ 0.25: 1e-15 absolute is a few roundings.
             assert!((apply(&l, &x) - serial).abs() < 1e-15, "n = {n}");
+        }
+        for (n, m) in [(0usize, 3usize), (3, 1), (4, 5), (7, 30), (156, 30), (9, 0)] {
+            let cols: Vec<Vec<f64>> = (0..m).map(|j| values(n, 30 + j as u64)).collect();
+            let ut: Vec<f64> = (0..n * m).map(|k| cols[k % m][k / m]).collect();
+            let (a, b) = (values(n, 40), values(n, 41));
+            let (mut ta, mut tb) = (vec![9.0; m], vec![9.0; m]);
+            rows_t_mul2(&ut, m, &a, &b, &mut ta, &mut tb);
+            for j in 0..m {
+                let sa: f64 = cols[j].iter().zip(&a).map(|(x, y)| x * y).sum();
+                let sb: f64 = cols[j].iter().zip(&b).map(|(x, y)| x * y).sum();
+                // n ≤ 156 terms of size ≤ 0.25: 1e-14 absolute is a few tens of roundings.
+                assert!(
+                    (ta[j] - sa).abs() < 1e-14 && (tb[j] - sb).abs() < 1e-14,
+                    "n = {n}, m = {m}"
+                );
+            }
         }
         let a = values(9, 5);
         let mut x = values(3, 6);

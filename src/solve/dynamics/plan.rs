@@ -404,19 +404,44 @@ impl Recording {
             .map(|_| Vec::with_capacity(cap_samples))
             .collect();
         let mut speed = Vec::with_capacity(cap_samples);
+        #[cfg(test)]
+        let plain = super::probes::PLAIN_PROBES.with(|p| p.get());
+        #[cfg(not(test))]
+        let plain = false;
+        // A reduced basis gives the functionals an entry for nearly every coordinate: stored
+        // densely they are contiguous dot products (`lanes`), the cheapest probe there is.
+        let densify = space.basis.is_some() && !plain;
+        let n = space.n;
         let taps: Vec<Tap> = plan
             .resolved
             .iter()
             .map(|r| match &r.tap {
-                Tap::Linear { x, v, a } => Tap::Linear {
-                    x: space.functional(x),
-                    v: space.functional(v),
-                    a: space.functional(a),
-                },
+                Tap::Linear { x, v, a } => {
+                    let (x, v, a) = (
+                        space.functional(x),
+                        space.functional(v),
+                        space.functional(a),
+                    );
+                    if densify {
+                        Tap::Dense {
+                            x: super::probes::dense(&x, n),
+                            v: super::probes::dense(&v, n),
+                            a: super::probes::dense(&a, n),
+                        }
+                    } else {
+                        Tap::Linear { x, v, a }
+                    }
+                }
                 Tap::Mesh(j, q) => {
                     let (start, len) = plan.groups[*j];
                     let single = len == 1 && !q.is_face();
-                    if single {
+                    if single && densify && *q == super::MeshQuantity::Dte {
+                        Tap::Dense {
+                            x: super::probes::dense(&meshes[start].dte, n),
+                            v: Vec::new(),
+                            a: Vec::new(),
+                        }
+                    } else if single {
                         Tap::Mesh(start, *q)
                     } else {
                         Tap::Group {

@@ -253,7 +253,26 @@ pub(crate) enum Tap {
         v: Vec<(usize, f64)>,
         a: Vec<(usize, f64)>,
     },
+    /// A linear functional of (q, q̇, q̈) stored densely (a reduced basis: nearly every
+    /// coordinate has an entry); an empty vector for a zero part.
+    Dense {
+        x: Vec<f64>,
+        v: Vec<f64>,
+        a: Vec<f64>,
+    },
     Energy,
+}
+
+/// A sparse functional of a space of dimension `n` densely, or empty when it is zero.
+pub(crate) fn dense(l: &[(usize, f64)], n: usize) -> Vec<f64> {
+    if l.is_empty() {
+        return Vec::new();
+    }
+    let mut d = vec![0.0; n];
+    for &(i, v) in l {
+        d[i] += v;
+    }
+    d
 }
 
 /// A resolved probe with its name and unit.
@@ -520,13 +539,14 @@ pub(crate) fn record(
     plain: bool,
 ) {
     // `plain`: the serial sums of the functionals (test builds' cross-check of the kernels).
-    let ap = |l: &[(usize, f64)], x: &[f64]| {
+    #[inline(always)]
+    fn ap(plain: bool, l: &[(usize, f64)], x: &[f64]) -> f64 {
         if plain {
             apply(l, x)
         } else {
             lanes::apply(l, x)
         }
-    };
+    }
     for (tap, out) in taps.iter().zip(rec.iter_mut()) {
         let val = match tap {
             Tap::Mesh(j, q) => {
@@ -535,7 +555,7 @@ pub(crate) fn record(
                     MeshQuantity::Force => st.total,
                     MeshQuantity::ElasticForce => st.elastic,
                     MeshQuantity::Deflection => st.delta,
-                    MeshQuantity::Dte => ap(&meshes[*j].dte, x),
+                    MeshQuantity::Dte => ap(plain, &meshes[*j].dte, x),
                     MeshQuantity::Stiffness => st.k,
                     MeshQuantity::Phase => st.phase,
                     MeshQuantity::Contact => st.state as f64,
@@ -561,11 +581,27 @@ pub(crate) fn record(
                 // Four partial sums per functional (`lanes`): a reduced basis gives a functional
                 // an entry for nearly every coordinate, and one serial chain per probe was most
                 // of the recording's cost.
-                let mut val = ap(lx, x) + ap(lv, v) + ap(la, a);
+                let mut val = ap(plain, lx, x) + ap(plain, lv, v) + ap(plain, la, a);
                 if !la.is_empty() {
                     for (m, st) in meshes.iter().zip(steps) {
                         if st.q != 0.0 {
                             val += st.q * apply(la, &m.minv_g);
+                        }
+                    }
+                }
+                val
+            }
+            Tap::Dense {
+                x: lx,
+                v: lv,
+                a: la,
+            } => {
+                // The same value as `Linear`, from dense functionals: contiguous, no gather.
+                let mut val = lanes::dot(lx, x) + lanes::dot(lv, v) + lanes::dot(la, a);
+                if !la.is_empty() {
+                    for (m, st) in meshes.iter().zip(steps) {
+                        if st.q != 0.0 {
+                            val += st.q * lanes::dot(la, &m.minv_g);
                         }
                     }
                 }

@@ -64,12 +64,20 @@ pub(crate) fn free_modes(
         all.vectors.truncate(keep);
         return Ok(all);
     }
+    // The Krylov solver works on K with the allowed rigid modes lifted off zero, as
+    // `crate::solve::modal::modes` (THEORY.md §G.1); they come back exact, at λ = 0, first.
+    let nr = sys.rigid_modes.len();
+    let lifted = crate::solve::modal::lift_rigid(sys, k.clone());
+    let solve = |count: usize| -> Result<EigenPairs, DynamicsError> {
+        let p = krylov_modes(&lifted, &sys.mass, (count + nr).min(n), KRYLOV_TOL)?;
+        Ok(crate::solve::modal::with_exact_rigid(sys, p, count))
+    };
     match red {
-        Reduction::Modes(r) => Ok(krylov_modes(k, &sys.mass, r.min(n), KRYLOV_TOL)?),
+        Reduction::Modes(r) => solve(r.min(n)),
         Reduction::Cutoff(f) => {
             let mut count = 20usize.min(n);
             loop {
-                let mut p = krylov_modes(k, &sys.mass, count, KRYLOV_TOL)?;
+                let mut p = solve(count)?;
                 let below = p.values.iter().filter(|&&l| l < two_pi2 * f * f).count();
                 if below < count || count == n {
                     p.values.truncate(below);

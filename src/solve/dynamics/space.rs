@@ -204,6 +204,8 @@ pub(crate) struct LowRank {
     pub z: Vec<Vec<f64>>,
     /// P, r×r row-major.
     pub p: Vec<f64>,
+    /// U by rows (n×r row-major: row i holds the r values of DOF i), for the step's products.
+    pub u_rows: Vec<f64>,
     /// P column-major, for the step's column sweeps.
     pub p_cols: Vec<f64>,
     /// −S = −UᵀZ, column-major (r×r): the Woodbury data of the damping force's own solve.
@@ -241,10 +243,8 @@ impl LowRank {
         let (t, rest) = scratch.split_at_mut(m);
         let (c, rest) = rest.split_at_mut(m);
         let w = &mut rest[..m];
-        for (((tj, cj), u), d) in t.iter_mut().zip(c.iter_mut()).zip(&self.u).zip(&self.d) {
-            let (uv, uy) = lanes::dot2(u, v, y);
-            (*tj, *cj) = (d * uv, uy);
-        }
+        lanes::rows_t_mul2(&self.u_rows, m, v, y, t, c);
+        t.iter_mut().zip(&self.d).for_each(|(tj, d)| *tj *= d);
         lanes::add_columns(c, &self.s_cols, t);
         w.copy_from_slice(t);
         lanes::add_columns(w, &self.p_cols, c);
@@ -440,7 +440,10 @@ impl Space {
         let plain = PLAIN_LOWRANK.with(|p| p.get());
         #[cfg(not(test))]
         let plain = false;
+        let n = self.n;
+        let u_rows = (0..n * m).map(|k| u[k % m][k / m]).collect();
         self.lowrank = Some(LowRank {
+            u_rows,
             u,
             d,
             z,
