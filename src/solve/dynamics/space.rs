@@ -210,15 +210,21 @@ pub(crate) struct LowRank {
     pub p_cols: Vec<f64>,
     /// −S = −UᵀZ, column-major (r×r): the Woodbury data of the damping force's own solve.
     pub s_cols: Vec<f64>,
-    /// The step takes the plain two-pass form ([`Space::residual`] then [`Space::solve`], serial
+    /// 0: the fused step with the lane kernels; 1: the plain two-pass form ([`Space::residual`]
+    /// then [`Space::solve`], serial sums); 2: the fused algebra with serial sums (test builds
+    /// set 1 and 2 to cross-check the kernels and the algebra).
     /// sums) instead of the fused one (test builds set it to cross-check the two).
-    pub plain: bool,
+    pub plain: u8,
 }
 
 impl LowRank {
     /// The fused step's correction (see [`Space::step_solve`]): from y = y_b and ṽ, leaves
     /// y = y_b − Z (t + P (Uᵀy_b − S t)) and t = D Uᵀṽ in `scratch[..m]`.
     fn correct(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
+        if self.plain == 2 {
+            self.correct_serial(v, y, scratch);
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: `correct_avx` only needs AVX, which the CPU has (checked just above).
@@ -234,6 +240,31 @@ impl LowRank {
     #[target_feature(enable = "avx")]
     fn correct_avx(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
         self.correct_lanes(v, y, scratch);
+    }
+
+    /// [`LowRank::correct`] with one serial sum per product (the reference of the kernels).
+    fn correct_serial(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
+        let m = self.u.len();
+        let (t, rest) = scratch.split_at_mut(m);
+        let (c, rest) = rest.split_at_mut(m);
+        let w = &mut rest[..m];
+        for j in 0..m {
+            t[j] = self.d[j] * self.u[j].iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+            c[j] = self.u[j]
+                .iter()
+                .zip(y.iter())
+                .map(|(a, b)| a * b)
+                .sum::<f64>();
+        }
+        for i in 0..m {
+            c[i] += (0..m).map(|j| self.s_cols[j * m + i] * t[j]).sum::<f64>();
+        }
+        for i in 0..m {
+            w[i] = t[i] + (0..m).map(|j| self.p_cols[j * m + i] * c[j]).sum::<f64>();
+        }
+        for (z, wj) in self.z.iter().zip(w.iter()) {
+            y.iter_mut().zip(z).for_each(|(yi, zi)| *yi -= wj * zi);
+        }
     }
 
     /// The body of [`LowRank::correct`].
@@ -255,7 +286,7 @@ impl LowRank {
 #[cfg(test)]
 thread_local! {
     /// Test builds: low-rank damping set up on this thread steps in the plain form.
-    pub(crate) static PLAIN_LOWRANK: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    pub(crate) static PLAIN_LOWRANK: std::cell::Cell<u8> = const { std::cell::Cell::new(0) };
 }
 
 impl Space {
@@ -323,7 +354,7 @@ impl Space {
             return;
         };
         let m = lr.u.len();
-        if lr.plain {
+        if lr.plain == 1 {
             self.residual(s, x, v, y, scratch, cv);
             scratch.copy_within(..m, 2 * m);
             self.solve(y, scratch);
@@ -439,7 +470,7 @@ impl Space {
         #[cfg(test)]
         let plain = PLAIN_LOWRANK.with(|p| p.get());
         #[cfg(not(test))]
-        let plain = false;
+        let plain = 0;
         let n = self.n;
         let u_rows = (0..n * m).map(|k| u[k % m][k / m]).collect();
         self.lowrank = Some(LowRank {

@@ -21,19 +21,31 @@ fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     d / if scale > 0.0 { scale } else { 1.0 }
 }
 
-/// A run of `sys` with `params`, with the plain forms when `plain`.
+/// A run of `sys` with `params`: the modal-damping step in `form` (0 fused with the lane
+/// kernels, 1 the plain two-pass form, 2 the fused algebra with serial sums), the probes with
+/// serial sums when `form` is not 0.
+fn run_form(
+    sys: &crate::fe::System,
+    sweep: &SpeedProfile,
+    params: &DynamicsParams,
+    form: u8,
+) -> DynamicsResults {
+    PLAIN_LOWRANK.with(|p| p.set(form));
+    super::probes::PLAIN_PROBES.with(|p| p.set(form != 0));
+    let r = simulate(sys, sweep, params, &Control::none());
+    PLAIN_LOWRANK.with(|p| p.set(0));
+    super::probes::PLAIN_PROBES.with(|p| p.set(false));
+    r.unwrap()
+}
+
+/// [`run_form`] with the fast forms, or the plain ones when `plain`.
 fn run(
     sys: &crate::fe::System,
     sweep: &SpeedProfile,
     params: &DynamicsParams,
     plain: bool,
 ) -> DynamicsResults {
-    PLAIN_LOWRANK.with(|p| p.set(plain));
-    super::probes::PLAIN_PROBES.with(|p| p.set(plain));
-    let r = simulate(sys, sweep, params, &Control::none());
-    PLAIN_LOWRANK.with(|p| p.set(false));
-    super::probes::PLAIN_PROBES.with(|p| p.set(false));
-    r.unwrap()
+    run_form(sys, sweep, params, u8::from(plain))
 }
 
 /// Probes of motion at the input shaft's gear (velocity, acceleration) and its torque: linear
@@ -61,10 +73,18 @@ fn motion_probes(sys: &crate::fe::System) -> Vec<Probe> {
 }
 
 /// Full model with modal damping ζ = 0.03 on the modes below 1/(10Δt), one mesh (156 DOFs, 30-odd
-/// damped modes) and the two-stage train (two meshes), a run-up from the static state
-/// through 4000 steps: the fused step against the plain one. Every step adds roundoff of the
-/// order of 1e-16 of the state and the damped linear dynamics do not amplify it, so the probe
-/// series agree to 1e-12 of their largest value (observed: ~1e-14).
+/// damped modes) and the two-stage train (two meshes), a run-up from the static state through
+/// 4000 steps.
+///
+/// * The lane kernels against the same fused algebra with serial sums: the same products
+///   summed in another order, ~1e-16 of the state per step, not amplified by the damped linear
+///   dynamics: 1e-12 of each probe series' largest value.
+/// * The fused algebra against the plain two-pass form (residual with the damping force, then
+///   the Woodbury solve, as before issue 19): the same algebra, but the damping force of the
+///   slow modes is cancelled in another place (before the solve or after it), so the
+///   per-step roundoff is larger (≈ 1e-14 of the state) and accumulates over the 4000 steps of
+///   a mesh-excited run: 1e-10 of each series' largest value (measured ≤ 7e-12); the damping
+///   loss of the energy audit to the same 1e-10.
 #[test]
 fn fused_modal_damping_step_equals_the_plain_form_to_roundoff() {
     let sweep = SpeedProfile::Runup {
@@ -86,29 +106,36 @@ fn fused_modal_damping_step_equals_the_plain_form_to_roundoff() {
             steps_per_mesh: Some(32.0),
             ..DynamicsParams::default()
         };
-        let (fast, plain) = (
-            run(&sys, &sweep, &params, false),
-            run(&sys, &sweep, &params, true),
-        );
+        let fast = run_form(&sys, &sweep, &params, 0);
+        let serial = run_form(&sys, &sweep, &params, 2);
+        let plain = run_form(&sys, &sweep, &params, 1);
         assert!(
             fast.reduction.description.contains("modal damping"),
             "{}",
             fast.reduction.description
         );
         assert!(fast.run.steps >= 4000, "{}", fast.run.steps);
-        for (a, b) in fast.probes.iter().zip(&plain.probes) {
-            let d = rel_diff(&b.values, &a.values);
+        for ((a, s), p) in fast.probes.iter().zip(&serial.probes).zip(&plain.probes) {
+            let (ds, dp) = (
+                rel_diff(&s.values, &a.values),
+                rel_diff(&p.values, &a.values),
+            );
             eprintln!(
-                "{} meshes, {}: fused vs plain {d:.2e}",
+                "{} meshes, {}: lanes vs serial {ds:.2e}, fused vs two-pass {dp:.2e}",
                 sys.meshes.len(),
                 a.name
             );
-            assert!(d < 1e-12, "{}: {d:e}", a.name);
+            assert!(ds < 1e-12, "{}: {ds:e}", a.name);
+            assert!(dp < 1e-10, "{}: {dp:e}", a.name);
         }
-        // The energy audit's damping loss is the same quantity (1e-12 of it, the same reason).
-        let (ea, eb) = (fast.run.energy.dissipated, plain.run.energy.dissipated);
-        assert!((ea - eb).abs() <= 1e-12 * eb.abs(), "{ea:e} {eb:e}");
-        assert!(eb > 0.0);
+        let (ea, es, ep) = (
+            fast.run.energy.dissipated,
+            serial.run.energy.dissipated,
+            plain.run.energy.dissipated,
+        );
+        assert!((ea - es).abs() <= 1e-12 * es.abs(), "{ea:e} {es:e}");
+        assert!((ea - ep).abs() <= 1e-10 * ep.abs(), "{ea:e} {ep:e}");
+        assert!(ep > 0.0);
     }
 }
 
