@@ -15,7 +15,8 @@
 //! Each step: one forward/back substitution y = A⁻¹r, the branch solve for the mesh
 //! deflections (`laws`: scalar and exact for one mesh — Sherman–Morrison; the m×m coupled
 //! system for several — Woodbury), then u = y − W f̃. No Newton iteration, no refactorisation,
-//! no allocation inside the loop.
+//! no allocation inside the loop. Modal damping of the full model enters the same solve as one
+//! fused low-rank correction (`Space::step_solve`, THEORY.md §E.1 "Modal damping in the step").
 //!
 //! A step of one mesh that changes contact branch applies the discrete gradient of the mesh
 //! potential (THEORY.md §E.4, `laws::solve_one`), so impacts neither create nor destroy
