@@ -141,18 +141,21 @@ fn damped_step(
     ))
 }
 
+/// A benchmark model: the assembled System and its mesh stiffness table, or why not.
+type Model = Result<(System, PhaseTable), String>;
+
 /// The damped-step benchmark note: per model, the medians of 3 interleaved per-step ratios
 /// modal/undamped and Rayleigh/undamped (issue 19: ≤ 1.3×), with the load before and after.
 fn damped_note() -> String {
     let load0 = crate::fe::examples::load_average();
     let mut out = Vec::new();
-    let two_stage = |el: f64| -> Result<(System, PhaseTable), String> {
+    let two_stage = |el: f64| -> Model {
         let (_, k) = paper_system(el)?;
         let sys = crate::fe::assemble(&crate::fe::examples::fixture_two_stage(el))
             .map_err(|e| e.to_string())?;
         Ok((sys, k))
     };
-    let models: [(&str, Result<(System, PhaseTable), String>); 3] = [
+    let models: [(&str, Model); 3] = [
         ("paper 10 mm", paper_system(10.0 * MM)),
         ("paper 1.25 mm", paper_system(1.25 * MM)),
         ("two-stage 10 mm (2 meshes)", two_stage(10.0 * MM)),

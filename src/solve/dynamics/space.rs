@@ -256,11 +256,11 @@ impl LowRank {
                 .map(|(a, b)| a * b)
                 .sum::<f64>();
         }
-        for i in 0..m {
-            c[i] += (0..m).map(|j| self.s_cols[j * m + i] * t[j]).sum::<f64>();
+        for (i, ci) in c.iter_mut().enumerate() {
+            *ci += (0..m).map(|j| self.s_cols[j * m + i] * t[j]).sum::<f64>();
         }
-        for i in 0..m {
-            w[i] = t[i] + (0..m).map(|j| self.p_cols[j * m + i] * c[j]).sum::<f64>();
+        for (i, (wi, ti)) in w.iter_mut().zip(t.iter()).enumerate() {
+            *wi = ti + (0..m).map(|j| self.p_cols[j * m + i] * c[j]).sum::<f64>();
         }
         for (z, wj) in self.z.iter().zip(w.iter()) {
             y.iter_mut().zip(z).for_each(|(yi, zi)| *yi -= wj * zi);
