@@ -258,13 +258,13 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
     vec![
         Case {
             name: "dyn3d-probes-reduced",
-            what: "the reduced paper run-up's first 2 s (1000→3800 rpm, the paper's step) with its 5 probes at every step against one sample per run: the probes' share of the stepping, median of 3 interleaved pairs (issue 19: ≤ 10 %)",
+            what: "the reduced paper run-up's first 2 s (1000→3800 rpm, the paper's step) with its 5 probes at every step against one sample per run: the probes' share of the stepping, the middle value of 3 interleaved pairs (issue 19: ≤ 10 %)",
             target: None,
             run: Box::new(probes_note),
         },
         Case {
             name: "dyn3d-damped-full",
-            what: "full-model step with modal damping (ζ = 0.02 on the modes below 1/(10Δt), low-rank) and with Rayleigh damping (banded) against the undamped step: paper gearbox at 10 and 1.25 mm elements (156, 1164 DOFs) and the two-stage train (2 meshes), 0.05 s of run-up at the paper's step, medians of 3 interleaved per-step ratios (issue 19: ≤ 1.3×)",
+            what: "full-model step with modal damping (ζ = 0.02 on the modes below 1/(10Δt), low-rank) and with Rayleigh damping (banded) against the undamped step: paper gearbox at 10 and 1.25 mm elements (156, 1164 DOFs) and the two-stage train (2 meshes), 0.05 s of run-up at the paper's step, the middle of 3 interleaved per-step ratios (issue 19: ≤ 1.3×)",
             target: None,
             run: Box::new(damped_note),
         },
