@@ -73,6 +73,7 @@ mod bench;
 mod convex;
 mod crossing;
 mod fdf;
+mod lanes;
 mod laws;
 pub mod newmark;
 mod plan;
@@ -364,6 +365,8 @@ mod tests_fdf;
 mod tests_more;
 #[cfg(test)]
 mod tests_oned;
+#[cfg(test)]
+mod tests_perf;
 #[cfg(test)]
 mod tests_run;
 #[cfg(test)]

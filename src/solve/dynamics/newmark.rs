@@ -15,7 +15,8 @@
 //! Each step: one forward/back substitution y = A⁻¹r, the branch solve for the mesh
 //! deflections (`laws`: scalar and exact for one mesh — Sherman–Morrison; the m×m coupled
 //! system for several — Woodbury), then u = y − W f̃. No Newton iteration, no refactorisation,
-//! no allocation inside the loop.
+//! no allocation inside the loop. Modal damping of the full model enters the same solve as one
+//! fused low-rank correction (`Space::step_solve`, THEORY.md §E.1 "Modal damping in the step").
 //!
 //! A step of one mesh that changes contact branch applies the discrete gradient of the mesh
 //! potential (THEORY.md §E.4, `laws::solve_one`), so impacts neither create nor destroy
@@ -278,9 +279,8 @@ fn step_loop(
         let s = plan.scale_at(t);
         let tq = plan.input_torque_at(t);
         // (x̃, ṽ) were formed at the end of the previous step.
-        space.residual(s, &xt, &vt, &mut y, &mut scr, &mut audit.cv);
+        space.step_solve(s, &xt, &vt, &mut y, &mut scr, &mut audit.cv);
         audit.after_residual(step, &v, &scr);
-        space.solve(&mut y, &mut scr);
         // The slices of one mesh share its phase, law and excitation (THEORY.md §D.6): evaluate
         // them once, on the first slice.
         let laws = if sliced { 1 } else { nm };
@@ -395,10 +395,14 @@ fn step_loop(
             let vals = &mut rec.values;
             if recordings & PROBE_TIMING_MASK == 0 {
                 let tp = Instant::now();
-                record(&rec.taps, meshes, &steps, space, &x, &v, &acc, vals);
+                record(
+                    &rec.taps, meshes, &steps, space, &x, &v, &acc, vals, rec.plain,
+                );
                 probe_time += (PROBE_TIMING_MASK + 1) as f64 * tp.elapsed().as_secs_f64();
             } else {
-                record(&rec.taps, meshes, &steps, space, &x, &v, &acc, vals);
+                record(
+                    &rec.taps, meshes, &steps, space, &x, &v, &acc, vals, rec.plain,
+                );
             }
             rec.speed.push(w);
         }

@@ -401,6 +401,8 @@ pub(super) struct Recording {
     pub speed: Vec<f64>,
     /// Per-mesh-cycle envelopes, one recorder per mesh.
     pub envelopes: Vec<EnvelopeRecorder>,
+    /// Record with the serial sums (test builds' cross-check; false otherwise).
+    pub plain: bool,
 }
 
 impl Recording {
@@ -411,19 +413,44 @@ impl Recording {
             .map(|_| Vec::with_capacity(cap_samples))
             .collect();
         let mut speed = Vec::with_capacity(cap_samples);
+        #[cfg(test)]
+        let plain = super::probes::PLAIN_PROBES.with(|p| p.get());
+        #[cfg(not(test))]
+        let plain = false;
+        // A reduced basis gives the functionals an entry for nearly every coordinate: stored
+        // densely they are contiguous dot products (`lanes`), the cheapest probe there is.
+        let densify = space.basis.is_some() && !plain;
+        let n = space.n;
         let taps: Vec<Tap> = plan
             .resolved
             .iter()
             .map(|r| match &r.tap {
-                Tap::Linear { x, v, a } => Tap::Linear {
-                    x: space.functional(x),
-                    v: space.functional(v),
-                    a: space.functional(a),
-                },
+                Tap::Linear { x, v, a } => {
+                    let (x, v, a) = (
+                        space.functional(x),
+                        space.functional(v),
+                        space.functional(a),
+                    );
+                    if densify {
+                        Tap::Dense {
+                            x: super::probes::dense(&x, n),
+                            v: super::probes::dense(&v, n),
+                            a: super::probes::dense(&a, n),
+                        }
+                    } else {
+                        Tap::Linear { x, v, a }
+                    }
+                }
                 Tap::Mesh(j, q) => {
                     let (start, len) = plan.groups[*j];
                     let single = len == 1 && !q.is_face();
-                    if single {
+                    if single && densify && *q == super::MeshQuantity::Dte {
+                        Tap::Dense {
+                            x: super::probes::dense(&meshes[start].dte, n),
+                            v: Vec::new(),
+                            a: Vec::new(),
+                        }
+                    } else if single {
                         Tap::Mesh(start, *q)
                     } else {
                         Tap::Group {
@@ -439,7 +466,21 @@ impl Recording {
             .collect();
         let (_, w0, _) = SpeedClock::new(plan.sweep).at(0.0);
         let (x, v, acc) = (&init.x, &init.v, &init.acc);
-        record(&taps, meshes, &init.steps, space, x, v, acc, &mut values);
+        #[cfg(test)]
+        let plain = super::probes::PLAIN_PROBES.with(|p| p.get());
+        #[cfg(not(test))]
+        let plain = false;
+        record(
+            &taps,
+            meshes,
+            &init.steps,
+            space,
+            x,
+            v,
+            acc,
+            &mut values,
+            plain,
+        );
         speed.push(w0);
         // Envelopes: capacity for every cycle of the run, so the loop never reallocates.
         let theta_total = SpeedClock::new(plan.sweep).at(plan.sweep.duration()).0;
@@ -465,6 +506,7 @@ impl Recording {
             values,
             speed,
             envelopes,
+            plain,
         }
     }
 }

@@ -23,6 +23,7 @@
 //! Every probe except the mesh ones and the energy is a linear functional of (q, q̇, q̈), so in a
 //! reduced basis it is projected once (ℓ_r = Φᵀℓ) and costs r multiply-adds per sample.
 
+use super::lanes;
 use super::laws::{MeshRt, MeshStep};
 use super::space::{apply, Space};
 use super::DynamicsError;
@@ -252,7 +253,26 @@ pub(crate) enum Tap {
         v: Vec<(usize, f64)>,
         a: Vec<(usize, f64)>,
     },
+    /// A linear functional of (q, q̇, q̈) stored densely (a reduced basis: nearly every
+    /// coordinate has an entry); an empty vector for a zero part.
+    Dense {
+        x: Vec<f64>,
+        v: Vec<f64>,
+        a: Vec<f64>,
+    },
     Energy,
+}
+
+/// A sparse functional of a space of dimension `n` densely, or empty when it is zero.
+pub(crate) fn dense(l: &[(usize, f64)], n: usize) -> Vec<f64> {
+    if l.is_empty() {
+        return Vec::new();
+    }
+    let mut d = vec![0.0; n];
+    for &(i, v) in l {
+        d[i] += v;
+    }
+    d
 }
 
 /// A resolved probe with its name and unit.
@@ -516,7 +536,17 @@ pub(crate) fn record(
     v: &[f64],
     a: &[f64],
     rec: &mut [Vec<f64>],
+    plain: bool,
 ) {
+    // `plain`: the serial sums of the functionals (test builds' cross-check of the kernels).
+    #[inline(always)]
+    fn ap(plain: bool, l: &[(usize, f64)], x: &[f64]) -> f64 {
+        if plain {
+            apply(l, x)
+        } else {
+            lanes::apply(l, x)
+        }
+    }
     for (tap, out) in taps.iter().zip(rec.iter_mut()) {
         let val = match tap {
             Tap::Mesh(j, q) => {
@@ -525,7 +555,7 @@ pub(crate) fn record(
                     MeshQuantity::Force => st.total,
                     MeshQuantity::ElasticForce => st.elastic,
                     MeshQuantity::Deflection => st.delta,
-                    MeshQuantity::Dte => apply(&meshes[*j].dte, x),
+                    MeshQuantity::Dte => ap(plain, &meshes[*j].dte, x),
                     MeshQuantity::Stiffness => st.k,
                     MeshQuantity::Phase => st.phase,
                     MeshQuantity::Contact => st.state as f64,
@@ -548,11 +578,30 @@ pub(crate) fn record(
                 a: la,
             } => {
                 // The physical acceleration: the recursion's plus M⁻¹g·q per mesh (§E.4).
-                let mut val = apply(lx, x) + apply(lv, v) + apply(la, a);
+                // Four partial sums per functional (`lanes`): a reduced basis gives a functional
+                // an entry for nearly every coordinate, and one serial chain per probe was most
+                // of the recording's cost.
+                let mut val = ap(plain, lx, x) + ap(plain, lv, v) + ap(plain, la, a);
                 if !la.is_empty() {
                     for (m, st) in meshes.iter().zip(steps) {
                         if st.q != 0.0 {
                             val += st.q * apply(la, &m.minv_g);
+                        }
+                    }
+                }
+                val
+            }
+            Tap::Dense {
+                x: lx,
+                v: lv,
+                a: la,
+            } => {
+                // The same value as `Linear`, from dense functionals: contiguous, no gather.
+                let mut val = lanes::dot(lx, x) + lanes::dot(lv, v) + lanes::dot(la, a);
+                if !la.is_empty() {
+                    for (m, st) in meshes.iter().zip(steps) {
+                        if st.q != 0.0 {
+                            val += st.q * lanes::dot(la, &m.minv_g);
                         }
                     }
                 }
@@ -568,6 +617,12 @@ pub(crate) fn record(
         };
         out.push(val);
     }
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Test builds: recordings set up on this thread use the serial sums.
+    pub(crate) static PLAIN_PROBES: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
 /// A quantity of the slice springs `steps` (from index `start` of `meshes`) of one mesh of half
