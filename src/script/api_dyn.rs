@@ -146,7 +146,7 @@ fn register_simulate(engine: &mut Engine, ctx: &Ctx) {
         |n: Dynamic| -> RResult<Reduction> { Ok(Reduction::Modes(count(&n, "modes: n", 1)?)) });
     for (params, doc) in [
         (&["box: &mut gearbox", "sweep: sweep", "dynamics_results"][..], "Integrate the 3D gearbox through a speed sweep (Newmark average acceleration, rank-one mesh updates, exact backlash solve; 32 steps per mesh period at the top speed)."),
-        (&["box: &mut gearbox", "sweep: sweep", "opts: map", "dynamics_results"][..], "Integrate the 3D gearbox with #{ stiffness (STE, table, N/m, or one per mesh), steps_per_mesh, damping_ratio (modal ζ), mesh_damping_ratio | mesh_damping (N·s/m), torque (N·m or profile), probes: [#{ mesh, quantity } | #{ shaft, at, dof, kind } | #{ shaft, at, section } | #{ bearing, dof } | \"energy\"], every, reduction: modes(n) | cutoff: f_max (Hz), slices (1–50: the mesh cut into slice springs across the face, THEORY.md §D.6; default 1, the single spring), crowning (m, lead crowning of both gears, with slices), misalignment (m, assembly/lead separation across the face, with slices), law: \"secant\" (default) | \"tangent\" (dF/dδ at the operating pinion torque from an STE or STE table; \"fdf\" is 1D-only) }; mesh probe quantities: force, elastic_force, deflection, dte, stiffness, phase, contact, slice_load (#{ slice: j } or every slice, N), load_centroid (m from the low-z face end), mesh_moment (N·m), tilt (rad)."),
+        (&["box: &mut gearbox", "sweep: sweep", "opts: map", "dynamics_results"][..], "Integrate the 3D gearbox with #{ stiffness (STE, table, N/m, or one per mesh), steps_per_mesh, damping_ratio (modal ζ), mesh_damping_ratio | mesh_damping (N·s/m), torque (N·m or profile), probes: [#{ mesh, quantity } | #{ shaft, at, dof, kind } | #{ shaft, at, section } | #{ bearing, dof } | \"energy\"], every, reduction: modes(n) | cutoff: f_max (Hz), slices (1–50: the mesh cut into slice springs across the face, THEORY.md §D.6; default 1, the single spring), crowning (m, lead crowning of both gears, with slices), misalignment (m, assembly/lead separation across the face, with slices), law: \"secant\" (default) | \"tangent\" (dF/dδ at the operating pinion torque from an STE or STE table; \"fdf\" is 1D-only), friction (Coulomb μ on the drive flanks of every mesh, 0–1, warned above 0.3, or #{ mu, band (sign change at the pitch point, base pitches, default 0.01) }: forces off the line of action at the contact points, THEORY.md §A.11; default none) }; mesh probe quantities: force, elastic_force, deflection, dte, stiffness, phase, contact, slice_load (#{ slice: j } or every slice, N), load_centroid (m from the low-z face end), mesh_moment (N·m), tilt (rad)."),
     ] {
         let c = Arc::clone(ctx);
         if params.len() == 3 {
@@ -182,10 +182,12 @@ fn register_results(engine: &mut Engine) {
 /// Dynamic factor, probe names, steps, step (s), interruption, reduction and wall times.
 fn register_run_record(engine: &mut Engine) {
     #[rustfmt::skip]
-    let numbers: [Row<Run3d, f64>; 3] = [
+    let numbers: [Row<Run3d, f64>; 5] = [
         ("dynamic_factor", "Dynamic factor of the first mesh (–).", |r| r.results.meshes.first().map_or(f64::NAN, |m| m.dynamic_factor)),
         ("static_force", "Static normal force of the first mesh at the initial torque (N).", |r| r.results.meshes.first().map_or(f64::NAN, |m| m.static_force)),
         ("step", "Time step (s).", |r| r.results.run.step),
+        ("mesh_power_loss", "Mean mesh power loss of the tooth friction over the run, all meshes (W; 0 without `friction`).", |r| r.results.mesh_power_loss),
+        ("input_power", "Mean input power T·ω of the input shaft over the run (W; computed with `friction`, else 0).", |r| r.results.input_power),
     ];
     for (name, doc, f) in numbers {
         getter(engine, "dynamics_results", name, "number", doc, f);

@@ -190,6 +190,7 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
             "crowning",
             "misalignment",
             "law",
+            "friction",
         ],
     )?;
     let mut p = DynamicsParams::default();
@@ -263,6 +264,20 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
         p.meshes
             .resize(sys.meshes.len().max(p.meshes.len()), MeshLaw::default());
         p.meshes.iter_mut().for_each(|m| m.slices = Some(f));
+    }
+    if let Some(v) = o.get("friction") {
+        // Each mesh on its own pair's path, with the 1D model's parsing and checks (§A.11).
+        p.meshes
+            .resize(sys.meshes.len().max(p.meshes.len()), MeshLaw::default());
+        for c in &b.connections {
+            if let Some(law) = p.meshes.get_mut(c.mesh) {
+                law.friction = Some(super::api_oned::friction_of(
+                    &c.pair,
+                    v,
+                    "simulate: friction",
+                )?);
+            }
+        }
     }
     let slices = faces.map_or(1, |f| f.count);
     p.probes = match o.get("probes") {

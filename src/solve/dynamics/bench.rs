@@ -35,7 +35,7 @@ fn paper_system(element_length: f64) -> Result<(System, PhaseTable), String> {
 }
 
 /// The paper gearbox at 10 mm elements (computed once per process).
-fn paper_system_10mm() -> &'static Result<(System, PhaseTable), String> {
+pub(super) fn paper_system_10mm() -> &'static Result<(System, PhaseTable), String> {
     static SYS: OnceLock<Result<(System, PhaseTable), String>> = OnceLock::new();
     SYS.get_or_init(|| paper_system(10.0 * MM))
 }
@@ -168,6 +168,43 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                 format!(
                     "10 slices / single spring per step: median {:.2}× (ratios {:.2}, {:.2}, {:.2}); last pair {:.2} vs {:.2} µs/step; dynamic factor {:.4} (single) vs {:.4} (10 slices)",
                     ratios[1], ratios[0], ratios[1], ratios[2], 1e6 * last.0, 1e6 * last.1, last.2, last.3
+                )
+            }),
+        },
+        Case {
+            name: "dyn3d-runup-paper-slices10-friction",
+            what: "the reduced run-up's first 1 s (1000→2400 rpm, same step) with 10 slices and tooth friction μ = 0.05 (THEORY.md §A.11) against the single spring without friction: the per-step time ratio, the middle value of 3 interleaved pairs (the issue's bound 3×)",
+            target: None,
+            run: Box::new(|| {
+                let (sys, k) = match paper_system_10mm() {
+                    Ok(s) => s,
+                    Err(e) => return format!("error: {e}"),
+                };
+                let pair = match paper_pair(0.0) {
+                    Ok(p) => p,
+                    Err(e) => return format!("error: {e}"),
+                };
+                let sweep = SpeedProfile::Runup { from: 1000.0 * RPM, to: 2400.0 * RPM, duration: 1.0 };
+                let single = paper_params(sys, k, Reduction::Cutoff(20_000.0));
+                let mut sliced = single.clone();
+                sliced.meshes[0].slices = Some(super::FaceSlices::new(10));
+                sliced.meshes[0].friction = Some(crate::solve::friction::ToothFriction::of_pair(&pair, 0.05));
+                let per_step = |p: &DynamicsParams| -> Result<(f64, f64), String> {
+                    let r = simulate(sys, &sweep, p, &crate::control::Control::none()).map_err(|e| e.to_string())?;
+                    Ok((r.timings.stepping / r.run.steps.max(1) as f64, r.mesh_power_loss))
+                };
+                let mut ratios = Vec::new();
+                let mut last = (0.0, 0.0, 0.0);
+                for _ in 0..3 {
+                    let (a, _) = match per_step(&single) { Ok(v) => v, Err(e) => return format!("error: {e}") };
+                    let (b, loss) = match per_step(&sliced) { Ok(v) => v, Err(e) => return format!("error: {e}") };
+                    ratios.push(b / a);
+                    last = (a, b, loss);
+                }
+                ratios.sort_by(f64::total_cmp);
+                format!(
+                    "10 slices + friction / single spring per step: median {:.2}× (ratios {:.2}, {:.2}, {:.2}); last pair {:.2} vs {:.2} µs/step; mean mesh power loss {:.2} W",
+                    ratios[1], ratios[0], ratios[1], ratios[2], 1e6 * last.0, 1e6 * last.1, last.2
                 )
             }),
         },

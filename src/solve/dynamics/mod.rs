@@ -36,6 +36,9 @@
 //!   slice springs g_j = g + ζ_j h along the contact lines, each with k/n, c/n, its own gap
 //!   (crowning widens its dead zone, misalignment shifts it) and the mesh's backlash and
 //!   excitation; the springs join the multi-mesh branch solve (`slices`, `convex`).
+//! * **Tooth friction** ([`MeshLaw::friction`], THEORY.md §A.11): μ·σ·f at every contact of
+//!   the drive flanks along the profile, off the line of action, as a load at the Newmark
+//!   predictor (`friction`); the run reports the mean mesh power loss.
 //! * **Free rolling** (a train carrying a load inertia): the rigid rolling acceleration belongs
 //!   to the reference motion, so the force is relieved, F → F − MΦ_rΦ_rᵀF (inertia relief as
 //!   in `crate::solve::statics`), and the vibration stays bounded.
@@ -72,6 +75,7 @@ mod audit;
 mod bench;
 mod convex;
 mod crossing;
+mod friction;
 mod laws;
 pub mod newmark;
 mod plan;
@@ -228,6 +232,10 @@ pub struct MeshLaw {
     /// `None`: one spring at the face centre (§D.1), as `FaceSlices::new(1)`.
     #[serde(default)]
     pub slices: Option<FaceSlices>,
+    /// Coulomb tooth friction on the drive flanks of this mesh (THEORY.md §A.11): forces off the
+    /// line of action at the contact points and the mesh power loss; `None`: frictionless.
+    #[serde(default)]
+    pub friction: Option<crate::solve::friction::ToothFriction>,
 }
 
 /// Structural damping of the run.
@@ -342,6 +350,8 @@ mod fixtures;
 mod tests;
 #[cfg(test)]
 mod tests_energy;
+#[cfg(test)]
+mod tests_friction;
 #[cfg(test)]
 mod tests_more;
 #[cfg(test)]

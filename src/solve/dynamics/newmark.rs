@@ -28,6 +28,7 @@
 //! mode √(k_max·gᵀM⁻¹g) (THEORY.md §E.5); a given one coarser than that, or than 16, is warned.
 
 use super::audit::Audit;
+use super::friction::Friction3d;
 use super::laws::{solve_many, solve_one, MeshRt, MultiScratch};
 use super::plan::{
     group_force, group_state, initial, integration_space, mesh_runtime, Initial, Plan, Recording,
@@ -73,10 +74,26 @@ pub fn simulate(
     let (mut meshes, cap) = mesh_runtime(&plan, &space);
     let factor_time = t_fac.elapsed().as_secs_f64() - t_reduction;
 
-    let init = initial(&plan, &space, &mut meshes)?;
+    let mut init = initial(&plan, &space, &mut meshes)?;
+    // Tooth friction (THEORY.md §A.11): its load enters the initial acceleration.
+    let frictions: Vec<_> = params.meshes.iter().map(|m| m.friction.clone()).collect();
+    let mut fric = Friction3d::new(
+        plan.sys,
+        &plan.prep.meshes,
+        &frictions,
+        &space,
+        &meshes,
+        plan.run.step,
+    )?;
+    if let Some(f) = fric.as_mut() {
+        f.start(&space, &init.steps, &init.x, &mut init.acc);
+    }
     let mut rec = Recording::new(&plan, &space, &meshes, &init);
     control.report(WHAT, 0, plan.run.planned_steps as u64);
-    let end = step_loop(&plan, &space, &meshes, &cap, init, &mut rec, control);
+    let end = step_loop(&plan, &space, &meshes, &cap, init, &mut rec, control, fric.as_mut());
+    let (loss, power) = fric
+        .as_ref()
+        .map_or((0.0, 0.0), |f| f.means(end.as_ref().map_or(0, |e| e.taken)));
     control.finish(WHAT);
     let end = end?;
     let timings = Timings {
@@ -86,7 +103,10 @@ pub fn simulate(
         stepping: end.stepping,
         probes: end.probe_time.min(end.stepping),
     };
-    Ok(plan.results(&meshes, end, rec, timings, info))
+    let mut res = plan.results(&meshes, end, rec, timings, info);
+    (res.mesh_power_loss, res.input_power) = (loss, power);
+    res.run.warnings.extend(frictions.iter().flatten().filter_map(|f| f.warning()));
+    Ok(res)
 }
 
 impl Plan<'_> {
@@ -183,6 +203,8 @@ impl Plan<'_> {
             envelopes: rec.envelopes.into_iter().map(|e| e.finish()).collect(),
             timings,
             reduction,
+            mesh_power_loss: 0.0,
+            input_power: 0.0,
         }
     }
 }
@@ -202,7 +224,9 @@ struct LoopEnd {
 }
 
 /// Step from the initial state to the end of the run, a stop request or a divergence,
-/// recording into `rec` (no allocation inside the loop: every buffer is made before it).
+/// recording into `rec` (no allocation inside the loop: every buffer is made before it), with
+/// the tooth friction `fric` when a mesh has it (THEORY.md §A.11).
+#[allow(clippy::too_many_arguments)]
 fn step_loop(
     plan: &Plan,
     space: &Space,
@@ -211,6 +235,7 @@ fn step_loop(
     init: Initial,
     rec: &mut Recording,
     control: &Control,
+    mut fric: Option<&mut Friction3d>,
 ) -> Result<LoopEnd, DynamicsError> {
     let Initial {
         mut x,
@@ -272,7 +297,6 @@ fn step_loop(
         // (x̃, ṽ) were formed at the end of the previous step.
         space.residual(s, &xt, &vt, &mut y, &mut scr, &mut audit.cv);
         audit.after_residual(step, &v, &scr);
-        space.solve(&mut y, &mut scr);
         // The slices of one mesh share its phase, law and excitation (THEORY.md §D.6): evaluate
         // them once, on the first slice.
         let laws = if sliced { 1 } else { nm };
@@ -286,13 +310,8 @@ fn step_loop(
             let (e, de) = m.e.eval(st.phase, tm);
             st.e = e + m.gap;
             st.edot = de * m.cycles_per_rad * w;
-            if !sliced {
-                st.dt = apply(&m.g, &xt);
-                st.vt = apply(&m.g, &vt);
-                st.d0 = st.dt + apply(&m.g, &y);
-            }
         }
-        if let Some(f) = &face {
+        if face.is_some() {
             let (first, rest) = steps.split_at_mut(1);
             let s0 = &first[0];
             let e0 = s0.e - meshes[0].gap;
@@ -301,7 +320,21 @@ fn step_loop(
                 (st.cycle, st.phase, st.k, st.edot) = (s0.cycle, s0.phase, s0.k, s0.edot);
                 st.e = e0 + m.gap;
             }
+        }
+        // Tooth friction (§A.11): its load at the predictor x̃ joins the residual before the
+        // solve, so every branch solve below runs unchanged.
+        if let Some(fr) = fric.as_deref_mut() {
+            fr.load(meshes, &steps, &xt, &mut y);
+        }
+        space.solve(&mut y, &mut scr);
+        if let Some(f) = &face {
             f.predict(&mut steps, &xt, &vt, &y);
+        } else {
+            for (m, st) in meshes.iter().zip(steps.iter_mut()) {
+                st.dt = apply(&m.g, &xt);
+                st.vt = apply(&m.g, &vt);
+                st.d0 = st.dt + apply(&m.g, &y);
+            }
         }
         if nm == 1 {
             solve_one(&meshes[0], &mut steps[0], cap[0], a1);
@@ -366,6 +399,9 @@ fn step_loop(
         }
         taken = step;
         audit.after_update(&x, s, meshes, &steps);
+        if let Some(fr) = fric.as_deref_mut() {
+            audit.ledger.fric += fr.after_step(&steps, &x, w, tq);
+        }
         for (sm, &(start, len)) in summ.iter_mut().zip(groups) {
             let total = group_force(&steps, start, len).0;
             let state = group_state(&steps, start, len);

@@ -100,6 +100,14 @@ pub struct DynamicsResults {
     pub timings: Timings,
     /// What the integrated model is.
     pub reduction: ReductionInfo,
+    /// Mean mesh power loss of the tooth friction over the steps, all meshes (W; 0 without
+    /// friction; THEORY.md §A.11).
+    #[serde(default)]
+    pub mesh_power_loss: f64,
+    /// Mean input power T·ω of the input shaft over the steps (W; computed only with friction,
+    /// else 0).
+    #[serde(default)]
+    pub input_power: f64,
 }
 
 impl DynamicsResults {

@@ -567,5 +567,12 @@ pub(crate) fn check_params(p: &DynamicsParams) -> Result<(), DynamicsError> {
             })
         }
     }
+    // Tooth friction (THEORY.md §A.11): μ 0–1, band (0, 0.1] base pitches, a valid path.
+    for (i, f) in p.meshes.iter().enumerate() {
+        if let Some(f) = &f.friction {
+            f.validate()
+                .map_err(|e| DynamicsError::Numeric(format!("mesh {i}: {e}")))?;
+        }
+    }
     Ok(())
 }

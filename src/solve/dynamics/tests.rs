@@ -89,6 +89,7 @@ fn sherman_morrison_step_equals_direct_dense_solve() {
             damping: Some(MeshDamping::Constant(c)),
             ste: None,
             slices: None,
+            friction: None,
         }],
         steps_per_mesh: Some(1.0),
         probes: all_dofs(&sys),

@@ -323,6 +323,7 @@ fn woodbury_step_with_branch_change_equals_direct_dense_solve() {
             damping: Some(MeshDamping::Constant(c[j])),
             ste: None,
             slices: None,
+            friction: None,
         })
         .collect();
     let mut probes = all_dofs(&sys0);

@@ -12,7 +12,7 @@ use crate::sweep::{SpeedProfile, TorqueProfile};
 use crate::units::{DEG, MM, RPM};
 
 /// Polar inertia of shaft `s` turning rigidly: 1ᵀM_θzθz1 over its θz DOFs (kg·m²).
-fn shaft_inertia(sys: &System, s: usize) -> f64 {
+pub(super) fn shaft_inertia(sys: &System, s: usize) -> f64 {
     let m = to_dense(&sys.mass);
     let dofs: Vec<usize> = sys.shafts[s].nodes.iter().map(|&n| 6 * n + 5).collect();
     dofs.iter()
@@ -23,7 +23,7 @@ fn shaft_inertia(sys: &System, s: usize) -> f64 {
 /// A spur version of the paper pair (α = 20°, m = 3.175 mm) on shafts and bearings made `stiff`
 /// times stiffer than steel and 1e9 N/m, the wheel carrying a load inertia with the balancing
 /// load torque: the 1D model's assumptions (rigid shafts, free pinion and wheel).
-fn stiff_spur_spec(stiff: f64) -> (GearboxSpec, f64, f64) {
+pub(super) fn stiff_spur_spec(stiff: f64) -> (GearboxSpec, f64, f64) {
     let mut s = paper_gearbox_spec(20.0 * MM);
     let (m, a) = (3.175 * MM, 20.0 * DEG);
     let (r1, r2) = (28.0 * m / 2.0 * a.cos(), 53.0 * m / 2.0 * a.cos());
@@ -56,7 +56,7 @@ fn stiff_spur_spec(stiff: f64) -> (GearboxSpec, f64, f64) {
 
 /// The paper's helical pair on shafts and bearings made `stiff` times stiffer, the wheel with a
 /// load inertia and the balancing load torque.
-fn stiff_helical_spec(stiff: f64) -> (GearboxSpec, f64, f64) {
+pub(super) fn stiff_helical_spec(stiff: f64) -> (GearboxSpec, f64, f64) {
     let mut s = paper_gearbox_spec(20.0 * MM);
     for sh in &mut s.shafts {
         sh.material = Material {
