@@ -17,7 +17,8 @@
 //! v0 = [u; r1 × u; −u; −r2 × u],   vℓ = [0; −d e_z; 0; d e_z],   vζ = [0; d t; 0; −d t]
 //! ```
 //!
-//! (t × u = −d e_z, e_z × u = d t), s_i the equal load shares of the contacts of one spring
+//! (t × u = −d e_z, e_z × u = d t; each relieved of its rigid rolling part like the applied
+//! torques, F → F − MΦΦᵀF, so the imposed speed supplies the mean loss), s_i the equal load shares of the contacts of one spring
 //! (ISO/TR 14179-2's assumption, as in 1D). The three vectors are the mesh's; the phase rows
 //! A(φ), B(φ), Z(φ) and the loss length L(φ) = μ·Σ s σ x are each spring's, tabulated over
 //! [`PHASE_SAMPLES`] phases before the run.
@@ -81,7 +82,14 @@ pub(crate) struct Friction3d {
 
 /// The contacts of a spring covering the axial range [`lo`, `hi`] (m from the face centre) at
 /// phase `phase`: calls `f(ℓ (m), ζ (m), share (1))`; `slope` is dℓ/dζ along the contact line.
-fn contacts(fr: &ToothFriction, lo: f64, hi: f64, slope: f64, phase: f64, mut f: impl FnMut(f64, f64, f64)) {
+fn contacts(
+    fr: &ToothFriction,
+    lo: f64,
+    hi: f64,
+    slope: f64,
+    phase: f64,
+    mut f: impl FnMut(f64, f64, f64),
+) {
     let p = &fr.path;
     let eps = p.contact_ratio();
     let sub = if p.base_helix == 0.0 {
@@ -145,14 +153,20 @@ fn mesh_vectors(sys: &System, mi: usize) -> [Vec<(usize, f64)>; 3] {
     let mut vz = [0.0; 12];
     axpy(&mut vz, d, t, 3);
     axpy(&mut vz, -d, t, 9);
-    let dofs: Vec<usize> = (0..12)
-        .map(|k| sys.dof(m.nodes[k / 6], k % 6))
-        .collect();
+    let dofs: Vec<usize> = (0..12).map(|k| sys.dof(m.nodes[k / 6], k % 6)).collect();
+    // Relieved of the rigid rolling part like the applied torques (F → F − MΦΦᵀF, module doc
+    // of `super`): the imposed speed supplies the mean loss, and a free-rolling train's
+    // vibration stays bounded instead of slowing down in q (THEORY.md §A.11).
     let sparse = |v: [f64; 12]| {
-        dofs.iter()
-            .zip(v)
-            .filter(|(_, x)| *x != 0.0)
-            .map(|(&i, x)| (i, x))
+        let mut full = vec![0.0; sys.n_dof];
+        for (&i, x) in dofs.iter().zip(v) {
+            full[i] += x;
+        }
+        super::setup::relieve(sys, &mut full);
+        full.iter()
+            .enumerate()
+            .filter(|(_, x)| **x != 0.0)
+            .map(|(i, &x)| (i, x))
             .collect::<Vec<_>>()
     };
     [sparse(v0), sparse(vl), sparse(vz)]
@@ -309,7 +323,13 @@ impl Friction3d {
     /// Take the friction load at the predictor `xt` out of the residual `r` (before the solve),
     /// with the springs' stiffness, excitation and phase of this step in `steps`.
     #[inline]
-    pub(crate) fn load(&mut self, meshes: &[MeshRt], steps: &[MeshStep], xt: &[f64], r: &mut [f64]) {
+    pub(crate) fn load(
+        &mut self,
+        meshes: &[MeshRt],
+        steps: &[MeshStep],
+        xt: &[f64],
+        r: &mut [f64],
+    ) {
         for mf in &mut self.meshes {
             mf.r_prev = mf.r;
             mf.r = Self::resultants(mf, steps, |j| {

@@ -90,7 +90,16 @@ pub fn simulate(
     }
     let mut rec = Recording::new(&plan, &space, &meshes, &init);
     control.report(WHAT, 0, plan.run.planned_steps as u64);
-    let end = step_loop(&plan, &space, &meshes, &cap, init, &mut rec, control, fric.as_mut());
+    let end = step_loop(
+        &plan,
+        &space,
+        &meshes,
+        &cap,
+        init,
+        &mut rec,
+        control,
+        fric.as_mut(),
+    );
     let (loss, power) = fric
         .as_ref()
         .map_or((0.0, 0.0), |f| f.means(end.as_ref().map_or(0, |e| e.taken)));
@@ -105,7 +114,9 @@ pub fn simulate(
     };
     let mut res = plan.results(&meshes, end, rec, timings, info);
     (res.mesh_power_loss, res.input_power) = (loss, power);
-    res.run.warnings.extend(frictions.iter().flatten().filter_map(|f| f.warning()));
+    res.run
+        .warnings
+        .extend(frictions.iter().flatten().filter_map(|f| f.warning()));
     Ok(res)
 }
 

@@ -37,15 +37,16 @@ fn stiff_run(
     mu: Option<f64>,
     cycles: f64,
 ) -> (DynamicsResults, crate::fe::System, crate::geometry::Pair) {
-    stiff_run_at(spur, mu, cycles, 1500.0 * RPM)
+    stiff_run_at(spur, mu, cycles, 1500.0 * RPM, 0.05)
 }
 
-/// [`stiff_run`] at the input speed `w` (rad/s).
+/// [`stiff_run`] at the input speed `w` (rad/s) with the mesh damping ratio `zeta` (1).
 fn stiff_run_at(
     spur: bool,
     mu: Option<f64>,
     cycles: f64,
     w: f64,
+    zeta: f64,
 ) -> (DynamicsResults, crate::fe::System, crate::geometry::Pair) {
     let (spec, r1, r2) = if spur {
         stiff_spur_spec(1e4)
@@ -63,7 +64,7 @@ fn stiff_run_at(
     assert!((pair.wheel.base_radius / r2 - 1.0).abs() < 1e-9);
     let law = MeshLaw {
         stiffness: Some(MeshStiffness::Constant(5e8)),
-        damping: Some(MeshDamping::Ratio(0.05)),
+        damping: Some(MeshDamping::Ratio(zeta)),
         friction: mu.map(|m| ToothFriction::of_pair(&pair, m)),
         ..MeshLaw::default()
     };
@@ -74,12 +75,25 @@ fn stiff_run_at(
     };
     let mut probes = probes::default_probes(&sys);
     probes.push(Probe::mesh("pair", MeshQuantity::Phase));
+    // The pinion shaft's bearing reactions in the transverse plane (last four probes).
+    for b in ["input-A", "input-B"] {
+        for dof in [Dof::Ux, Dof::Uy] {
+            probes.push(Probe::Bearing {
+                bearing: b.into(),
+                dof,
+            });
+        }
+    }
     let p = DynamicsParams {
         meshes: vec![law],
         probes,
         ..DynamicsParams::default()
     };
-    (simulate(&sys, &sweep, &p, &Control::none()).unwrap(), sys, pair)
+    (
+        simulate(&sys, &sweep, &p, &Control::none()).unwrap(),
+        sys,
+        pair,
+    )
 }
 
 /// The loss factor of the model's own load share on `pair`'s path, quasi-static under the
@@ -128,15 +142,18 @@ fn steady_3d_loss_on_stiff_shafts_is_iso_s_mu_h_v_p_and_mu_zero_is_frictionless(
             assert!((model_loss_factor(&pair) / hv - 1.0).abs() < 1e-3);
         }
         // The audit books the friction's work −½(Gₙ + G₊)ᵀΔx with the loads the steps
-        // carried, and friction did work. The frictionless stiff run's own residual (the
-        // 1e4-stiffer shafts' roundoff) sets the bound: 1e-6.
-        assert!(r.run.energy.energy_error < 1e-6, "{:?}", r.run.energy);
+        // carried (relieved of the rigid rolling, so the vibration stays bounded), and
+        // friction did work: roundoff, the issue-13 bound 1e-9.
+        assert!(r.run.energy.energy_error < 1e-9, "{:?}", r.run.energy);
         assert!(r.run.energy.friction_work != 0.0);
     }
     // μ = 0 through the friction code (zero loads subtracted): the frictionless run to the bit.
     let (zero, ..) = stiff_run(false, Some(0.0), 40.0);
     let (none, ..) = stiff_run(false, None, 40.0);
-    println!("frictionless stiff run: energy error {:.2e}", none.run.energy.energy_error);
+    println!(
+        "frictionless stiff run: energy error {:.2e}",
+        none.run.energy.energy_error
+    );
     assert_eq!(zero.probes, none.probes);
     assert_eq!(zero.run.energy, none.run.energy);
     assert_eq!((none.mesh_power_loss, none.input_power), (0.0, 0.0));
@@ -152,10 +169,12 @@ fn the_3d_friction_torque_on_stiff_shafts_is_the_1d_model_s() {
     // N(φ) = F/(1 + Λ(φ)) with F = T1/r_b1 and Λ of the rotors' inertias (THEORY.md §A.11).
     // Compared: N_μ − N_0 of the 3D runs (f·cos β_b, the same steps) against F/(1 + Λ) − F,
     // after the first 30 % (the start-up ringing), at 100 rpm (mesh frequency 47 Hz against the
-    // 1.6 kHz contact mode: quasi-static). The rest: the ringing the jumps of Λ (pitch point,
-    // contact-count changes) start, damped by ζ = 0.05 within a few ms; 10 % of the RMS.
-    let (with, sys, pair) = stiff_run_at(true, Some(0.05), 20.0, 100.0 * RPM);
-    let (without, ..) = stiff_run_at(true, None, 20.0, 100.0 * RPM);
+    // 1.6 kHz contact mode: quasi-static) with mesh damping ζ = 0.5, so the ringing the jumps of
+    // Λ start (pitch point, contact-count changes) dies within 0.2 ms (with ζ = 0.05 it lasts
+    // 2 ms of the 7 ms between jumps and makes 38 % of the RMS). The rest: that ringing and the
+    // damping force of the quasi-static motion; 10 % of the RMS (measured: see VALIDATION.md).
+    let (with, sys, pair) = stiff_run_at(true, Some(0.05), 20.0, 100.0 * RPM, 0.5);
+    let (without, ..) = stiff_run_at(true, None, 20.0, 100.0 * RPM, 0.5);
     let fr = ToothFriction::of_pair(&pair, 0.05);
     let (i1, i2) = (shaft_inertia(&sys, 0), shaft_inertia(&sys, 1));
     let cb = pair.base_helix_angle.cos();
@@ -165,19 +184,87 @@ fn the_3d_friction_torque_on_stiff_shafts_is_the_1d_model_s() {
         .iter()
         .position(|p| p.name.contains("elastic"))
         .expect("elastic force probe");
-    let ph = with.probes.len() - 1;
+    let ph = with
+        .probes
+        .iter()
+        .position(|p| p.name.contains("phase"))
+        .expect("phase probe");
     let n = with.probes[el].values.len();
-    let (mut d2, mut r2) = (0.0, 0.0);
+    let (mut d2, mut r2, mut kept) = (0.0, 0.0, 0usize);
     for i in (3 * n / 10)..n {
         let dn = (with.probes[el].values[i] - without.probes[el].values[i]) * cb;
-        let lam = fr.oned_factor(with.probes[ph].values[i], i1, i2);
+        let phase = with.probes[ph].values[i];
+        let lam = fr.oned_factor(phase, i1, i2);
+        // Skip 0.03 mesh periods (0.64 ms, three decay times of the ringing) after each jump
+        // of Λ (contact-count change, pitch point): there the quasi-static reference jumps
+        // while the 3D response follows within the decay time.
+        let recent = [0.01, 0.02, 0.03]
+            .iter()
+            .any(|dp| (fr.oned_factor(phase - dp, i1, i2) - lam).abs() > 2e-3);
+        if recent {
+            continue;
+        }
+        kept += 1;
         let expect = f / (1.0 + lam) - f;
         d2 += (dn - expect).powi(2);
         r2 += expect * expect;
     }
     let rel = (d2 / r2).sqrt();
-    println!("3D vs 1D friction effect on N: RMS difference {:.2} % of the 1D one ({:.3} N RMS)", 100.0 * rel, (r2 / (n as f64 * 0.7)).sqrt());
+    println!(
+        "3D vs 1D friction effect on N: RMS difference {:.2} % of the 1D one ({:.3} N RMS, {kept} samples)",
+        100.0 * rel,
+        (r2 / kept.max(1) as f64).sqrt()
+    );
     assert!(rel < 0.1, "{rel}");
+
+    // The bearing reaction off the line of action (statics, closed form): the pinion's bearings
+    // hold the friction force μ·σ·f·u of its contacts, u ⊥ the line of action in the
+    // transverse plane, so in single contact away from the pitch point (|σ| = 1) the reaction
+    // along u changes by −μ·σ·f against the frictionless run (f the normal force with
+    // friction). Quasi-static at 100 rpm; the pinion's radial mode on its 1e13 N/m bearings is
+    // undamped and far above the step (each jump of the friction leaves it ringing by about the
+    // jump), so the mean over the single-contact samples is compared: 3 %.
+    let m = &sys.meshes[0];
+    let nv = m.geometry.normal;
+    let h = nv[0].hypot(nv[1]);
+    let d = m.driving.signum();
+    let u = [d * nv[1] / h, -d * nv[0] / h];
+    let nb = with.probes.len() - 4;
+    let (mut checked, mut sum_du, mut sum_ex) = (0, 0.0, 0.0);
+    for i in (3 * n / 10)..n {
+        // Single contact with |σ| = 1 from 0.03 periods before (the ringing of the last jump
+        // has died, as above) to 0.01 after (away from the 2048-sample rows' smeared jumps).
+        let single = |phase: f64| {
+            let (mut count, mut sigma) = (0, 0.0);
+            fr.path.for_contacts(phase, |l1, _| {
+                count += 1;
+                sigma = fr.path.sliding_sign(l1, fr.band);
+            });
+            (count == 1 && sigma.abs() > 0.999).then_some(sigma)
+        };
+        let phase = with.probes[ph].values[i];
+        let Some(sigma) = single(phase) else {
+            continue;
+        };
+        if [-0.03, -0.02, -0.01, 0.01]
+            .iter()
+            .any(|dp| single(phase + dp).is_none())
+        {
+            continue;
+        }
+        let dr = |k: usize| with.probes[nb + k].values[i] - without.probes[nb + k].values[i];
+        let du = (dr(0) + dr(2)) * u[0] + (dr(1) + dr(3)) * u[1];
+        let expect = -0.05 * sigma * with.probes[el].values[i];
+        (sum_du, sum_ex) = (sum_du + du, sum_ex + expect);
+        checked += 1;
+    }
+    let dev = sum_du / sum_ex - 1.0;
+    println!(
+        "bearing reaction ⊥ line of action: {checked} single-contact samples, mean ΔR_u / (−μσf) − 1 = {:+.3} %",
+        100.0 * dev
+    );
+    assert!(dev.abs() < 0.03, "{dev}");
+    assert!(checked > 100, "{checked}");
 }
 
 #[test]
@@ -245,11 +332,15 @@ fn bad_friction_of_a_3d_run_is_refused_with_the_range() {
         }],
         ..DynamicsParams::default()
     };
-    let e = simulate(&sys, &sweep, &p, &Control::none()).unwrap_err().to_string();
+    let e = simulate(&sys, &sweep, &p, &Control::none())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("0–1") && e.contains("mesh 0"), "{e}");
     f.mu = 0.05;
     f.band = 0.5;
     p.meshes[0].friction = Some(f);
-    let e = simulate(&sys, &sweep, &p, &Control::none()).unwrap_err().to_string();
+    let e = simulate(&sys, &sweep, &p, &Control::none())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("at most 0.1"), "{e}");
 }
