@@ -392,6 +392,26 @@ mod tests {
     }
 
     #[test]
+    fn friction_of_a_3d_run_takes_each_mesh_s_own_path() {
+        // `friction` parses as in 1D (one function) and sits on every mesh with the path of the
+        // pair connected there: the paper pair's base radii and ε_α.
+        let gb = Gearbox(crate::examples::paper().unwrap());
+        let sys = gb.assemble().unwrap();
+        let mut m = Map::new();
+        m.insert("friction".into(), Dynamic::from_float(0.05));
+        let p = params_of(&gb, &sys, &m).unwrap();
+        let f = p.meshes[0].friction.as_ref().expect("friction on mesh 0");
+        let pair = &gb.connections[0].pair;
+        assert_eq!(f.mu, 0.05);
+        assert_eq!(f.band, crate::solve::friction::DEFAULT_BAND);
+        assert_eq!(f.path, crate::solve::friction::ContactPath::of_pair(pair));
+        let mut bad = Map::new();
+        bad.insert("friction".into(), Dynamic::from_float(1.5));
+        let e = params_of(&gb, &sys, &bad).unwrap_err().to_string();
+        assert!(e.contains("simulate: friction") && e.contains("0–1"), "{e}");
+    }
+
+    #[test]
     fn tangent_law_of_a_3d_run_takes_the_tangent_at_the_operating_torque() {
         // The paper gearbox carries 100 N·m on the pinion shaft, so the statics' pinion torque per
         // unit input torque F·r_b1·cos β_b is 1 (to the statics' roundoff, 1e-9): law "tangent"
