@@ -288,6 +288,7 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
             "crowning",
             "misalignment",
             "law",
+            "friction",
         ],
     )?;
     let mut p = DynamicsParams::default();
@@ -369,6 +370,20 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
         p.meshes
             .resize(sys.meshes.len().max(p.meshes.len()), MeshLaw::default());
         p.meshes.iter_mut().for_each(|m| m.slices = Some(f));
+    }
+    if let Some(v) = o.get("friction") {
+        // Each mesh on its own pair's path, with the 1D model's parsing and checks (§A.11).
+        p.meshes
+            .resize(sys.meshes.len().max(p.meshes.len()), MeshLaw::default());
+        for c in &b.connections {
+            if let Some(law) = p.meshes.get_mut(c.mesh) {
+                law.friction = Some(super::api_oned::friction_of(
+                    &c.pair,
+                    v,
+                    "simulate: friction",
+                )?);
+            }
+        }
     }
     let slices = faces.map_or(1, |f| f.count);
     p.probes = match o.get("probes") {
@@ -480,6 +495,26 @@ mod tests {
         .unwrap();
         let expected = 100.0 * (1.0 - r.k_mean() / r.k_mean_pairs());
         assert!((pct - expected).abs() <= 1.0, "{w} vs {expected} %");
+    }
+
+    #[test]
+    fn friction_of_a_3d_run_takes_each_mesh_s_own_path() {
+        // `friction` parses as in 1D (one function) and sits on every mesh with the path of the
+        // pair connected there: the paper pair's base radii and ε_α.
+        let gb = Gearbox(crate::examples::paper().unwrap());
+        let sys = gb.assemble().unwrap();
+        let mut m = Map::new();
+        m.insert("friction".into(), Dynamic::from_float(0.05));
+        let p = params_of(&gb, &sys, &m).unwrap();
+        let f = p.meshes[0].friction.as_ref().expect("friction on mesh 0");
+        let pair = &gb.connections[0].pair;
+        assert_eq!(f.mu, 0.05);
+        assert_eq!(f.band, crate::solve::friction::DEFAULT_BAND);
+        assert_eq!(f.path, crate::solve::friction::ContactPath::of_pair(pair));
+        let mut bad = Map::new();
+        bad.insert("friction".into(), Dynamic::from_float(1.5));
+        let e = params_of(&gb, &sys, &bad).unwrap_err().to_string();
+        assert!(e.contains("simulate: friction") && e.contains("0–1"), "{e}");
     }
 
     #[test]

@@ -36,6 +36,9 @@
 //!   slice springs g_j = g + ζ_j h along the contact lines, each with k/n, c/n, its own gap
 //!   (crowning widens its dead zone, misalignment shifts it) and the mesh's backlash and
 //!   excitation; the springs join the multi-mesh branch solve (`slices`, `convex`).
+//! * **Tooth friction** ([`MeshLaw::friction`], THEORY.md §A.11): μ·σ·f at every contact of
+//!   the drive flanks along the profile, off the line of action, as a load at the Newmark
+//!   predictor (`friction`); the run reports the mean mesh power loss.
 //! * **Free rolling** (a train carrying a load inertia): the rigid rolling acceleration belongs
 //!   to the reference motion, so the force is relieved, F → F − MΦ_rΦ_rᵀF (inertia relief as
 //!   in `crate::solve::statics`), and the vibration stays bounded.
@@ -74,6 +77,7 @@ mod convex;
 mod crossing;
 mod fdf;
 mod lanes;
+mod friction;
 mod laws;
 pub mod newmark;
 mod plan;
@@ -245,6 +249,10 @@ pub struct MeshLaw {
     /// `stiffness` is not used; `None`: the linear law of `stiffness`.
     #[serde(default)]
     pub fdf: Option<crate::stiffness::ForceDeflection>,
+    /// Coulomb tooth friction on the drive flanks of this mesh (THEORY.md §A.11): forces off the
+    /// line of action at the contact points and the mesh power loss; `None`: frictionless.
+    #[serde(default)]
+    pub friction: Option<crate::solve::friction::ToothFriction>,
 }
 
 /// Structural damping of the run.
@@ -361,6 +369,8 @@ mod tests;
 mod tests_energy;
 #[cfg(test)]
 mod tests_fdf;
+#[cfg(test)]
+mod tests_friction;
 #[cfg(test)]
 mod tests_more;
 #[cfg(test)]

@@ -90,6 +90,7 @@ fn sherman_morrison_step_equals_direct_dense_solve() {
             ste: None,
             slices: None,
             fdf: None,
+            friction: None,
         }],
         steps_per_mesh: Some(1.0),
         probes: all_dofs(&sys),

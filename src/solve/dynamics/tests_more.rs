@@ -324,6 +324,7 @@ fn woodbury_step_with_branch_change_equals_direct_dense_solve() {
             ste: None,
             slices: None,
             fdf: None,
+            friction: None,
         })
         .collect();
     let mut probes = all_dofs(&sys0);
