@@ -59,6 +59,7 @@ pub fn fixture_mesh(
         backlash: 0.0,
         driving: 1.0,
         contact_offset: 0.0,
+        hub_compliance: 0.0,
     };
     (spec, r1, r2)
 }

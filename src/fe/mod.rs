@@ -135,6 +135,10 @@ pub struct MeshCoupling {
     pub face_width: f64,
     /// +1 or −1: pinion driving about ±z.
     pub driving: f64,
+    /// Hub-twist compliance of both gear bodies along the normal, c_hub·cos²β_b (m/N; THEORY.md
+    /// §A.10): the part of 1/mesh_stiffness shared by the whole face; 0 when not known.
+    #[serde(default)]
+    pub hub_compliance: f64,
 }
 
 /// Springs and dampers from a node to ground (a bearing).

@@ -251,6 +251,11 @@ pub struct MeshCouplingSpec {
     /// Axial offset of the contact point from both gear nodes (m); 0 when nodes sit at mid-face.
     #[serde(default)]
     pub contact_offset: f64,
+    /// Hub-twist compliance of both gear bodies along the normal (m/N; THEORY.md §A.10): the
+    /// part of 1/mesh_stiffness the whole face shares (a mesh in slices puts it in series with
+    /// them, §D.6); set from the pair when the stiffness comes from the LTCA, else 0.
+    #[serde(default)]
+    pub hub_compliance: f64,
 }
 
 fn plus_one() -> f64 {

@@ -11,7 +11,7 @@ use crate::series::{fmt_num, Series};
 use crate::solve::modal::{self, ModalParams, ModalResults};
 use crate::solve::statics::StaticResults;
 use crate::units::MM;
-use rhai::{Array, Dynamic, Engine, Map, NativeCallContext, INT};
+use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::sync::Arc;
 
 /// Modes of an assembled gearbox.
@@ -223,7 +223,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<Modes>("modes");
     engine.register_type_with_name::<Static>("static_solution");
     register_modes(engine);
-    register_statics(engine, ctx);
+    register_statics(engine);
     register_static_results(engine);
     engine.register_fn("to_string", |m: &mut Modes| modes_summary(m));
     engine.register_fn("to_debug", |m: &mut Modes| modes_summary(m));
@@ -309,8 +309,8 @@ fn register_modes(engine: &mut Engine) {
 }
 
 /// `box.face_load(pair, #{ slices, … })`: the static face-load distribution (THEORY.md §D.6),
-/// and the hub-twist warning of the sliced mesh when there is one.
-fn face_load(b: &Gearbox, p: &Pair, m: &Map) -> RResult<(Map, Option<String>)> {
+/// the gear bodies' hub twist in series with the slices.
+fn face_load(b: &Gearbox, p: &Pair, m: &Map) -> RResult<Map> {
     let o = Opts::new(
         "face_load",
         m,
@@ -362,11 +362,11 @@ fn face_load(b: &Gearbox, p: &Pair, m: &Map) -> RResult<(Map, Option<String>)> {
     out.insert("tilt".into(), Dynamic::from_float(f.tilt));
     out.insert("deflection".into(), Dynamic::from_float(f.deflection));
     out.insert("in_contact".into(), Dynamic::from_int(f.in_contact as INT));
-    Ok((out, super::api_dyn_opts::hub_twist_warning(b, &sys, mesh)))
+    Ok(out)
 }
 
 /// `box.static()`, `box.static(torque)`, misalignment, deflections and section loads.
-fn register_statics(engine: &mut Engine, ctx: &Ctx) {
+fn register_statics(engine: &mut Engine) {
     def(engine, "static", &["box: &mut gearbox", "static_solution"],
         "Static solution under the gearbox's torques with the mean mesh stiffness: deflections, bearing reactions, shaft loads and each mesh's misalignment.",
         |b: &mut Gearbox| solve_static(b, None));
@@ -380,19 +380,12 @@ fn register_statics(engine: &mut Engine, ctx: &Ctx) {
             solve_static(b, o.f64("torque")?)
         },
     );
-    let c = Arc::clone(ctx);
     def(
         engine,
         "face_load",
         &["box: &mut gearbox", "pair: mesh", "opts: map", "map"],
         "Static load across the face of the mesh of `pair`, cut into slice springs tied to both gears (THEORY.md §D.6): #{ slices (1–50, required), crowning (m), misalignment (m, assembly/lead separation across the face; the shafts' own tilt is in the model), torque (N·m, input torque scaling every load) } → #{ load: series (N over face position in m from the low-z end), centroid (m), moment (N·m about the face centre), tilt (rad), deflection (m), in_contact (slices) }.",
-        move |nc: NativeCallContext, b: &mut Gearbox, p: Pair, m: Map| -> RResult<Map> {
-            let (out, warning) = face_load(b, &p, &m)?;
-            if let Some(w) = warning {
-                super::warn_call(&c, &nc, &w);
-            }
-            Ok(out)
-        },
+        |b: &mut Gearbox, p: Pair, m: Map| -> RResult<Map> { face_load(b, &p, &m) },
     );
     def(engine, "misalignment", &["s: &mut static_solution", "pair: mesh", "number"],
         "Mesh misalignment f in the plane of action (m): flank separation across the face, the `misalignment` input of pair.ste.",

@@ -35,13 +35,6 @@ fn run(
 ) -> RResult<Run3d> {
     let sys = b.system()?;
     let params = params_of(b, &sys, map)?;
-    for (i, law) in params.meshes.iter().enumerate() {
-        if law.slices.as_ref().is_some_and(|f| f.count > 1) {
-            if let Some(w) = super::api_dyn_opts::hub_twist_warning(b, &sys, i) {
-                super::warn_call(ctx, nc, &w);
-            }
-        }
-    }
     let r = dynamics::simulate(&sys, sweep, &params, &run_control::control())
         .map_err(|e| b.located(&e.to_string()))?;
     super::api_oned_results::warn_run(ctx, nc, &r.run);

@@ -281,29 +281,6 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
     Ok(p)
 }
 
-/// The warning for mesh `mesh` cut into slices when its gears' bodies twist about their hubs
-/// (THEORY.md §A.10): the twist is a compliance of the whole mesh that gives no tilt, but the
-/// slices share the whole mesh stiffness as k/n, so the tilt stiffness is low by the twist's share
-/// c_hub·k_t of the mesh compliance (a known gap of issue 12, THEORY.md §D.6). `None` below 2 %.
-pub fn hub_twist_warning(b: &Gearbox, sys: &crate::fe::System, mesh: usize) -> Option<String> {
-    use crate::stiffness::{hub_compliance, Convention};
-    let conn = b.connections.iter().find(|c| c.mesh == mesh)?;
-    let c = hub_compliance(&conn.pair.pinion, Convention::Exact)
-        + hub_compliance(&conn.pair.wheel, Convention::Exact);
-    let m = sys.meshes.get(mesh)?;
-    let nz = m.geometry.normal[2];
-    // Transverse stiffness k_t = k_n·cos²β_b (§A.6); c_hub is along the transverse line.
-    let share = c * m.mesh_stiffness * (1.0 - nz * nz);
-    (share >= 0.02).then(|| {
-        format!(
-            "mesh `{}` in slices: the gear bodies' hub twist is {:.0} % of the mesh compliance (THEORY.md §A.10); the slices share it as k/n although it gives no tilt, so the mesh's tilt stiffness is about {:.0} % too low and the face load less skewed than the LTCA's (a known gap, THEORY.md §D.6)",
-            m.name,
-            100.0 * share,
-            100.0 * share
-        )
-    })
-}
-
 /// The `slices`, `crowning` (m) and `misalignment` (m) options of `func` (THEORY.md §D.6):
 /// `None` when none is given; the gaps need `slices`.
 pub fn faces_of(o: &Opts, func: &str) -> RResult<Option<FaceSlices>> {
@@ -346,35 +323,6 @@ mod tests {
     use crate::solve::oned::MeshStiffness;
     use crate::stiffness::{ste, ste_table, SteOptions};
     use std::sync::Arc;
-
-    #[test]
-    fn sliced_meshes_of_twisting_bodies_are_warned_with_the_twists_share() {
-        // The paper gearbox (20 mm bores on 20 mm shafts): the share the warning quotes is
-        // c_hub·k_t, which must equal 1 − k_mean/k_mean_pairs of the rigid-shaft LTCA at the
-        // connect torque (the twist is the only compliance in series with the pairs; STE =
-        // δ_pairs + c_hub·F, THEORY.md §A.10); the warning prints whole percent, so one
-        // percentage point (the phase average of the two means differs far less).
-        let gb = Gearbox(crate::examples::paper().unwrap());
-        let sys = gb.assemble().unwrap();
-        let w = hub_twist_warning(&gb, &sys, 0).expect("the paper pair's bodies twist");
-        let pct: f64 = w
-            .split(" % of the mesh compliance")
-            .next()
-            .and_then(|h| h.rsplit(' ').next())
-            .and_then(|v| v.parse().ok())
-            .unwrap();
-        let pair = crate::examples::paper_pair(50e-6).unwrap();
-        let r = ste(
-            &pair,
-            &SteOptions {
-                torque: 100.0,
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        let expected = 100.0 * (1.0 - r.k_mean() / r.k_mean_pairs());
-        assert!((pct - expected).abs() <= 1.0, "{w} vs {expected} %");
-    }
 
     #[test]
     fn tangent_law_of_a_3d_run_takes_the_tangent_at_the_operating_torque() {

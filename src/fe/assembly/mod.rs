@@ -258,6 +258,7 @@ impl<'a> Assembly<'a> {
                 base_radius2: m.base_radius2,
                 face_width: g1.face_width.min(g2.face_width),
                 driving: m.driving,
+                hub_compliance: m.hub_compliance,
             });
         }
     }

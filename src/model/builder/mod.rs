@@ -268,6 +268,7 @@ impl Gearbox {
             backlash: 0.5 * pair.backlash * pair.base_helix_angle.cos(),
             driving: 1.0,
             contact_offset: 0.0,
+            hub_compliance: 0.0,
         });
         self.connections.push(Connection {
             mesh,
@@ -395,6 +396,19 @@ impl Gearbox {
             let m = &mut spec.meshes[c.mesh];
             m.mesh_stiffness = k_t / (cb * cb);
             m.driving = driving;
+            // The LTCA's k_mean holds the bodies' hub twist in series with the tooth pairs
+            // (THEORY.md §A.10); along the normal c_n = c_t·cos²β_b (F_n = F_t/cos β_b,
+            // δ_n = δ_t·cos β_b). A given stiffness says nothing about it: 0.
+            m.hub_compliance = match c.stiffness {
+                PairStiffness::Ltca => {
+                    use crate::stiffness::{hub_compliance, Convention};
+                    (hub_compliance(&c.pair.pinion, Convention::Exact)
+                        + hub_compliance(&c.pair.wheel, Convention::Exact))
+                        * cb
+                        * cb
+                }
+                PairStiffness::Transverse(_) => 0.0,
+            };
         }
         Ok(spec)
     }

@@ -50,6 +50,10 @@ pub(super) fn energies(
     let mut el = 0.5 * space.stiff.quad(x);
     for (m, st) in meshes.iter().zip(steps) {
         el += st.prev.energy(m.b) - 0.5 * m.kappa * st.delta * st.delta;
+        // The hub twist of a sliced mesh, ½t²/c_hub = ½c_hub·F² (THEORY.md §D.6).
+        if m.twist > 0.0 {
+            el += 0.5 * st.twist * st.twist / m.twist;
+        }
     }
     (0.5 * space.mass.quad(v), el)
 }
@@ -166,7 +170,8 @@ impl Audit {
             let rel = 0.5 * (st.rate + st.prev_rate) - e_rate;
             let cdt = m.c * self.dt;
             self.ledger.diss += cdt * rel * rel;
-            self.ledger.exc += st.param - st.fbar * (st.e - st.prev_e) - cdt * e_rate * rel;
+            self.ledger.exc +=
+                st.param - st.fbar * (st.e - st.twist - st.prev_e) - cdt * e_rate * rel;
         }
     }
 

@@ -162,6 +162,9 @@ pub(crate) struct MeshRt {
     pub gap: f64,
     /// Axial offset of the slice from the face centre (m); 0 for a single spring.
     pub zeta: f64,
+    /// Hub-twist compliance in series with the mesh's slices (m/N; THEORY.md §D.6), carried by
+    /// the first slice of a sliced mesh; 0 otherwise.
+    pub twist: f64,
     /// M⁻¹g in the integration space: the acceleration a unit carried force difference q
     /// leaves in the recursion (§E.4), to report the physical acceleration.
     pub minv_g: Vec<f64>,
@@ -182,8 +185,11 @@ pub(crate) struct MeshStep {
     pub phase: f64,
     /// Completed mesh cycles ⌊z·|ρ|·θ/(2π)⌋ (–).
     pub cycle: f64,
-    /// Displacement excitation e(φ) along the normal (m).
+    /// Elastic offset along the normal (m): the excitation e(φ) plus the slice's gap and, in a
+    /// sliced mesh with a hub twist, the twist t (THEORY.md §D.6).
     pub e: f64,
+    /// Hub twist t of the slice's mesh at this step (m along the normal; 0 without one).
+    pub twist: f64,
     /// Its rate ė (m/s).
     pub edot: f64,
     /// Solved deflection (m).
@@ -206,7 +212,7 @@ pub(crate) struct MeshStep {
     pub param: f64,
     /// Deflection rate δ̇ at this step (m/s).
     pub rate: f64,
-    /// e, ė and δ̇ of the step before (m, m/s, m/s).
+    /// e (the excitation and gap, without the twist), ė and δ̇ of the step before (m, m/s, m/s).
     pub prev_e: f64,
     pub prev_edot: f64,
     pub prev_rate: f64,

@@ -127,6 +127,14 @@ pub enum DynamicsError {
         /// Allowed range with unit.
         range: &'static str,
     },
+    /// A mesh cut into slices cannot be set up as asked (THEORY.md §D.6).
+    #[error("3D run, mesh `{mesh}`: {message}")]
+    Slices {
+        /// Mesh name.
+        mesh: String,
+        /// What is wrong, with the allowed range.
+        message: String,
+    },
     /// More mesh laws than meshes.
     #[error("3D run: {given} mesh laws given but the gearbox has {meshes} meshes")]
     TooManyLaws {

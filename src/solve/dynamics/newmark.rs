@@ -137,10 +137,12 @@ impl Plan<'_> {
                 } else {
                     springs
                         .iter()
-                        .map(|p| {
+                        .enumerate()
+                        .map(|(i, p)| {
                             s_ext * p.k_mean * apply(&p.g, u1)
                                 + sign(s_ext) * p.k_mean * (apply(&p.g, ub) - p.b)
                                 + p.k_mean * (apply(&p.g, ue) - p.e0 - p.gap)
+                                - p.k_mean * self.stat.twist_at(start + i, s_ext)
                         })
                         .sum()
                 };
@@ -237,6 +239,7 @@ fn step_loop(
     let mut scratch = MultiScratch::new(nm, cap);
     let mut face = super::slices::FaceSolve::new(plan.sys, &plan.groups, space, meshes);
     let sliced = face.is_some();
+    let mut twist = super::slices::TwistSolve::new(meshes, &plan.groups);
     let (half, quarter) = (0.5 * dt, 0.25 * dt * dt);
     let mut countdown = every;
     let mut recordings = 0usize;
@@ -277,7 +280,7 @@ fn step_loop(
         // them once, on the first slice.
         let laws = if sliced { 1 } else { nm };
         for (m, st) in meshes.iter().zip(steps.iter_mut()).take(laws) {
-            (st.prev_e, st.prev_edot, st.prev_rate) = (st.e, st.edot, st.rate);
+            (st.prev_e, st.prev_edot, st.prev_rate) = (st.e - st.twist, st.edot, st.rate);
             let c = m.cycles_per_rad * theta;
             st.cycle = c.floor();
             st.phase = c - st.cycle;
@@ -297,7 +300,7 @@ fn step_loop(
             let s0 = &first[0];
             let e0 = s0.e - meshes[0].gap;
             for (m, st) in meshes[1..].iter().zip(rest.iter_mut()) {
-                (st.prev_e, st.prev_edot, st.prev_rate) = (st.e, st.edot, st.rate);
+                (st.prev_e, st.prev_edot, st.prev_rate) = (st.e - st.twist, st.edot, st.rate);
                 (st.cycle, st.phase, st.k, st.edot) = (s0.cycle, s0.phase, s0.k, s0.edot);
                 st.e = e0 + m.gap;
             }
@@ -317,9 +320,14 @@ fn step_loop(
         } else if let Some(f) = face.as_mut() {
             // One mesh cut into slices: the structured solve, the general one for the steps
             // it hands on; the update needs only A⁻¹g and A⁻¹h (THEORY.md §D.6).
-            if !f.solve(meshes, &mut steps, a1)
-                && !solve_many(meshes, &mut steps, cap, a1, &mut scratch)
-            {
+            let mut branch = |st: &mut [super::laws::MeshStep]| {
+                f.solve(meshes, st, a1) || solve_many(meshes, st, cap, a1, &mut scratch)
+            };
+            let ok = match twist.as_mut() {
+                Some(tw) => tw.solve(&mut steps, branch),
+                None => branch(&mut steps),
+            };
+            if !ok {
                 return Err(DynamicsError::Numeric(format!("the coupled branch solve of {nm} slices found no consistent contact state at t = {t} s")));
             }
             let (fs, ms) = f.resultants(&steps);
@@ -332,7 +340,14 @@ fn step_loop(
                 vt[i] = v[i] + half * acc[i];
             }
         } else {
-            if nm > 1 && !solve_many(meshes, &mut steps, cap, a1, &mut scratch) {
+            let mut branch = |st: &mut [super::laws::MeshStep]| {
+                nm == 1 || solve_many(meshes, st, cap, a1, &mut scratch)
+            };
+            let ok = match twist.as_mut() {
+                Some(tw) => tw.solve(&mut steps, branch),
+                None => branch(&mut steps),
+            };
+            if !ok {
                 return Err(DynamicsError::Numeric(format!("the coupled branch solve of {nm} meshes found no consistent contact state at t = {t} s")));
             }
             for i in 0..n {

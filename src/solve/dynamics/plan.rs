@@ -244,6 +244,7 @@ pub(super) fn mesh_runtime(plan: &Plan, space: &Space) -> (Vec<MeshRt>, Vec<f64>
             e: mp.e.clone(),
             gap: mp.gap,
             zeta: mp.zeta,
+            twist: mp.twist,
             minv_g: Vec::new(),
         });
         let last = meshes.len() - 1;
@@ -331,6 +332,7 @@ pub(super) fn initial(
         space,
         &plan.params.initial,
         meshes,
+        &plan.groups,
         &e0,
         s0,
         &plan.stat,
@@ -339,11 +341,13 @@ pub(super) fn initial(
     let mut steps: Vec<MeshStep> = vec![MeshStep::default(); meshes.len()];
     let tq0 = plan.input_torque_at(0.0);
     let w_start = plan.sweep.speed(0.0);
-    for (m, st) in meshes.iter().zip(steps.iter_mut()) {
+    let twist = initial_twist(plan, meshes, &x, tq0)?;
+    for ((m, st), tw) in meshes.iter().zip(steps.iter_mut()).zip(twist) {
         st.k = m.k.eval(0.0, tq0.abs() * m.torque_ratio);
         let (e, de) = m.e.eval(0.0, tq0.abs() * m.torque_ratio);
-        let e = e + m.gap;
+        let e = e + m.gap + tw;
         st.e = e;
+        st.twist = tw;
         st.edot = de * m.cycles_per_rad * w_start;
         st.dt = apply(&m.g, &x);
         st.vt = apply(&m.g, &v);
@@ -380,6 +384,52 @@ pub(super) fn initial(
         ms.solve_in_place(&mut acc);
     }
     Ok(Initial { x, v, acc, steps })
+}
+
+/// The hub twist (m) of each spring's mesh in the state `x` at input torque `tq0` (N·m): the
+/// root of t = c_hub·Σ_j f_el,j(δ_j − t) over the slices of each twisted mesh (THEORY.md §D.6).
+fn initial_twist(
+    plan: &Plan,
+    meshes: &[MeshRt],
+    x: &[f64],
+    tq0: f64,
+) -> Result<Vec<f64>, DynamicsError> {
+    let mut out = vec![0.0; meshes.len()];
+    for &(start, len) in &plan.groups {
+        let c = meshes[start].twist;
+        if len < 2 || c <= 0.0 {
+            continue;
+        }
+        let springs: Vec<(f64, f64, f64)> = meshes[start..start + len]
+            .iter()
+            .map(|m| {
+                let tm = tq0.abs() * m.torque_ratio;
+                let k = m.k.eval(0.0, tm);
+                (k, apply(&m.g, x) - m.e.eval(0.0, tm).0 - m.gap, m.b)
+            })
+            .collect();
+        let force = |t: f64| -> f64 {
+            springs
+                .iter()
+                .map(|&(k, r, b)| match classify(r - t, b) {
+                    1 => k * (r - t - b),
+                    -1 => k * (r - t + b),
+                    _ => 0.0,
+                })
+                .sum()
+        };
+        let scale: f64 = springs.iter().map(|s| c * s.0 * s.1.abs()).sum();
+        let t =
+            super::slices::increasing_root(0.0, 1e-13 * scale + 1e-20, |t| Some(t - c * force(t)))
+                .ok_or_else(|| {
+                    DynamicsError::Numeric(format!(
+                        "the hub twist of mesh `{}` at t = 0 did not settle",
+                        plan.sys.meshes[plan.prep.meshes[start].parent].name
+                    ))
+                })?;
+        out[start..start + len].iter_mut().for_each(|v| *v = t);
+    }
+    Ok(out)
 }
 
 /// Recording buffers, sized for the whole run before the loop, holding step 0 already.

@@ -529,7 +529,7 @@ pub(crate) fn record(
                     MeshQuantity::Stiffness => st.k,
                     MeshQuantity::Phase => st.phase,
                     MeshQuantity::Contact => st.state as f64,
-                    MeshQuantity::Excitation => st.e - meshes[*j].gap,
+                    MeshQuantity::Excitation => st.e - st.twist - meshes[*j].gap,
                     MeshQuantity::SliceLoad(_) => st.elastic,
                     MeshQuantity::LoadCentroid => f64::NAN,
                     MeshQuantity::Moment => 0.0,
@@ -592,7 +592,7 @@ fn group_value(
         MeshQuantity::Stiffness => steps.iter().map(|s| s.k).sum(),
         MeshQuantity::Phase => s0.phase,
         MeshQuantity::Contact => super::plan::group_state(steps, 0, steps.len()) as f64,
-        MeshQuantity::Excitation => s0.e - m0.gap,
+        MeshQuantity::Excitation => s0.e - s0.twist - m0.gap,
         MeshQuantity::SliceLoad(j) => steps[j].elastic,
         MeshQuantity::LoadCentroid | MeshQuantity::Moment => {
             let mut total = 0.0;

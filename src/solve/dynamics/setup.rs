@@ -41,6 +41,9 @@ pub(crate) struct MeshPrep {
     pub gap: f64,
     /// Axial offset of the slice from the face centre (m); 0 for a single spring.
     pub zeta: f64,
+    /// Hub-twist compliance in series with the mesh's slices (m/N along the normal; THEORY.md
+    /// §D.6), carried by the first slice of a sliced mesh only; 0 otherwise.
+    pub twist: f64,
 }
 
 /// Kinematics and loads of a run.
@@ -220,8 +223,15 @@ pub(crate) fn prepare(sys: &System, p: &DynamicsParams) -> Result<Prep, Dynamics
             parent: j,
             gap: 0.0,
             zeta: 0.0,
+            twist: 0.0,
         };
-        meshes.extend(super::slices::expand(m, j, whole, &faces));
+        meshes.extend(super::slices::expand(
+            m,
+            j,
+            whole,
+            &faces,
+            t0.abs() * torque_ratio,
+        )?);
     }
     // Reference force, relieved of rigid rolling.
     let mut force = sys.force.clone();
@@ -282,9 +292,20 @@ pub(crate) struct StaticParts {
     pub ub: Vec<f64>,
     /// Under the excitation offsets Σ k̄ e(0) g (m, rad).
     pub ue: Vec<f64>,
+    /// The hub twist of each spring's mesh in the three states (m; THEORY.md §D.6; 0 for a
+    /// mesh without one).
+    pub twist: [Vec<f64>; 3],
 }
 
-/// The static state at load scale s is s·u1 + sign(s)·u_b + u_e (the mesh force k̄(δ − e − b)).
+impl StaticParts {
+    /// The hub twist (m) of spring `j` in the static state at load scale `s` (–).
+    pub(crate) fn twist_at(&self, j: usize, s: f64) -> f64 {
+        s * self.twist[0][j] + sign(s) * self.twist[1][j] + self.twist[2][j]
+    }
+}
+
+/// The static state at load scale s is s·u1 + sign(s)·u_b + u_e (the mesh force
+/// k̄(δ − t − e − b), t the hub twist of a sliced mesh, THEORY.md §D.6).
 pub(crate) fn static_parts(
     sys: &System,
     meshes: &[MeshPrep],
@@ -292,13 +313,13 @@ pub(crate) fn static_parts(
 ) -> Result<StaticParts, DynamicsError> {
     let mut s2 = sys.clone();
     s2.meshes = expanded_couplings(sys, meshes);
-    let u1 = statics_with_force(&s2, force)?.displacement;
-    let mut fb = vec![0.0; sys.n_dof];
-    for p in meshes {
-        for &(i, v) in &p.g {
-            fb[i] += p.k_mean * p.b * v;
-        }
-    }
+    let tw = super::slices::twist_groups(meshes);
+    let springs = |o: &dyn Fn(&MeshPrep) -> f64| -> Vec<(f64, &[(usize, f64)], f64)> {
+        meshes
+            .iter()
+            .map(|p| (p.k_mean, p.g.as_slice(), o(p)))
+            .collect()
+    };
     let solve = |f: &[f64]| -> Result<Vec<f64>, DynamicsError> {
         if f.iter().any(|&v| v != 0.0) {
             Ok(statics_with_force(&s2, f)?.displacement)
@@ -306,15 +327,27 @@ pub(crate) fn static_parts(
             Ok(vec![0.0; sys.n_dof])
         }
     };
-    let ub = solve(&fb)?;
+    let (u1, t1) = super::slices::twisted_statics(&springs(&|_| 0.0), &tw, force, solve)?;
+    let mut fb = vec![0.0; sys.n_dof];
+    for p in meshes {
+        for &(i, v) in &p.g {
+            fb[i] += p.k_mean * p.b * v;
+        }
+    }
+    let (ub, tb) = super::slices::twisted_statics(&springs(&|p| p.b), &tw, &fb, solve)?;
     let mut fe = vec![0.0; sys.n_dof];
     for p in meshes {
         for &(i, v) in &p.g {
             fe[i] += p.k_mean * (p.e0 + p.gap) * v;
         }
     }
-    let ue = solve(&fe)?;
-    Ok(StaticParts { u1, ub, ue })
+    let (ue, te) = super::slices::twisted_statics(&springs(&|p| p.e0 + p.gap), &tw, &fe, solve)?;
+    Ok(StaticParts {
+        u1,
+        ub,
+        ue,
+        twist: [t1, tb, te],
+    })
 }
 
 /// The System's mesh couplings as the prepared springs (slices included): each a copy of its
@@ -400,6 +433,7 @@ pub(crate) fn initial_state(
     space: &Space,
     initial: &InitialState,
     meshes: &[MeshRt],
+    groups: &[(usize, usize)],
     e0: &[f64],
     s0: f64,
     st: &StaticParts,
@@ -416,19 +450,30 @@ pub(crate) fn initial_state(
             )),
             Some(lam) => {
                 // Static equilibrium of the reduced model itself:
-                // Λη = s0·F_r + Σ κ·(b·sign(s0) + e(0))·g_r.
+                // Λη = s0·F_r + Σ κ·(b·sign(s0) + e(0))·g_r, with the hub twist of a sliced
+                // mesh in series with its slices (THEORY.md §D.6).
                 let mut rhs: Vec<f64> = space.force.iter().map(|f| s0 * f).collect();
+                let mut springs = Vec::with_capacity(meshes.len());
                 for (m, e) in meshes.iter().zip(e0) {
+                    let o = m.b * sign(s0) + e;
                     for &(i, gv) in &m.g {
-                        rhs[i] += m.kappa * (m.b * sign(s0) + e) * gv;
+                        rhs[i] += m.kappa * o * gv;
                     }
+                    springs.push((m.kappa, m.g.as_slice(), o));
                 }
-                let lmax = lam.iter().fold(0.0f64, |a, b| a.max(*b));
-                let x = rhs
+                let tw: Vec<(usize, usize, f64)> = groups
                     .iter()
-                    .zip(lam)
-                    .map(|(r, l)| if *l > 1e-12 * lmax { r / l } else { 0.0 })
+                    .filter(|&&(start, len)| len > 1 && meshes[start].twist > 0.0)
+                    .map(|&(start, len)| (start, len, meshes[start].twist))
                     .collect();
+                let lmax = lam.iter().fold(0.0f64, |a, b| a.max(*b));
+                let solve = |r: &[f64]| -> Result<Vec<f64>, DynamicsError> {
+                    Ok(r.iter()
+                        .zip(lam)
+                        .map(|(r, l)| if *l > 1e-12 * lmax { r / l } else { 0.0 })
+                        .collect())
+                };
+                let (x, _) = super::slices::twisted_statics(&springs, &tw, &rhs, solve)?;
                 Ok((x, vec![0.0; n]))
             }
         },

@@ -154,37 +154,62 @@ pub fn tilt_stiffness(k: f64, b: f64, n: usize) -> f64 {
     k * b * b / 12.0 * (1.0 - 1.0 / n2)
 }
 
-fn scaled_law(k: &KLaw, f: f64) -> KLaw {
+fn mapped_law(k: &KLaw, f: impl Fn(f64) -> f64) -> KLaw {
     match k {
-        KLaw::Const(v) => KLaw::Const(v * f),
-        KLaw::Row(r) => KLaw::Row(r.iter().map(|v| v * f).collect()),
+        KLaw::Const(v) => KLaw::Const(f(*v)),
+        KLaw::Row(r) => KLaw::Row(r.iter().map(|v| f(*v)).collect()),
         KLaw::Table(t) => KLaw::Table(PhaseTable {
             torques: t.torques.clone(),
             n: t.n,
-            values: t.values.iter().map(|v| v * f).collect(),
+            values: t.values.iter().map(|v| f(*v)).collect(),
         }),
     }
 }
 
-/// The slice springs of mesh `m` (prepared as `whole`, System mesh index `parent`) for `faces`.
+/// The tooth pairs' stiffness k_p = k/(1 − c_hub·k) (N/m) of a whole-mesh stiffness `k` (N/m)
+/// whose compliance holds the hub twist `c_hub` (m/N) in series (THEORY.md §D.6): exact for a
+/// secant law, 1/k = 1/k_p + c_hub at every phase and torque.
+pub fn pair_stiffness(k: f64, c_hub: f64) -> f64 {
+    k / (1.0 - c_hub * k)
+}
+
+/// The slice springs of mesh `m` (prepared as `whole`, System mesh index `parent`) for `faces`;
+/// `torque` is the mesh's pinion torque at t = 0 (N·m), for the slices' mean stiffness. With a
+/// hub twist (`m.hub_compliance` > 0) and more than one slice the slices carry the tooth pairs'
+/// law [`pair_stiffness`] and the first slice the twist, in series with all of them.
 pub(crate) fn expand(
     m: &MeshCoupling,
     parent: usize,
     whole: MeshPrep,
     faces: &FaceSlices,
-) -> Vec<MeshPrep> {
+    torque: f64,
+) -> Result<Vec<MeshPrep>, DynamicsError> {
     let n = faces.count;
     if n == 1 {
         let mut one = whole;
         one.parent = parent;
         one.gap = faces.linear_gap(0);
         one.b += faces.crowning_gap(0);
-        return vec![one];
+        return Ok(vec![one]);
     }
     let h = tilt_vector(m);
     let share = 1.0 / n as f64;
-    let k = scaled_law(&whole.k, share);
-    (0..n)
+    let c_hub = m.hub_compliance.max(0.0);
+    let (_, k_max) = whole.k.range();
+    if c_hub * k_max >= 1.0 {
+        return Err(DynamicsError::Slices {
+            mesh: whole.name.clone(),
+            message: format!(
+                "the mesh stiffness reaches {k_max:.4e} N/m (normal), not below the gear bodies' hub-twist stiffness 1/c_hub = {:.4e} N/m that is in series with it (THEORY.md §A.10, §D.6); the allowed range of the stiffness law is 0 < k < {:.4e} N/m",
+                1.0 / c_hub,
+                1.0 / c_hub
+            ),
+        });
+    }
+    let pairs = mapped_law(&whole.k, |v| pair_stiffness(v, c_hub));
+    let k_mean = pairs.mean_at(torque) * share;
+    let k = mapped_law(&pairs, |v| v * share);
+    Ok((0..n)
         .map(|j| {
             let zeta = faces.offset(j, m.face_width);
             let g = whole
@@ -200,15 +225,16 @@ pub(crate) fn expand(
                 k: k.clone(),
                 b: whole.b + faces.crowning_gap(j),
                 c: whole.c * share,
-                k_mean: whole.k_mean * share,
+                k_mean,
                 g,
                 gap: faces.linear_gap(j),
                 zeta,
                 parent,
+                twist: if j == 0 { c_hub } else { 0.0 },
                 ..whole.clone()
             }
         })
-        .collect()
+        .collect())
 }
 
 /// The contiguous range of prepared meshes (slices) of each System mesh, in order.
@@ -238,7 +264,7 @@ pub struct FaceLoad {
     pub moment: f64,
     /// Mesh tilt τ = hᵀu (rad; compression growth per m across the face, m/m).
     pub tilt: f64,
-    /// Deflection at the face centre δ = gᵀu (m).
+    /// Deflection at the face centre δ = gᵀu (m), the hub twist included.
     pub deflection: f64,
     /// Slices in contact (–).
     pub in_contact: usize,
@@ -267,25 +293,32 @@ pub fn face_statics(
     scale: f64,
 ) -> Result<Vec<FaceLoad>, DynamicsError> {
     let prep = super::setup::prepare(sys, params)?;
+    let tw = twist_groups(&prep.meshes);
     let mut active = vec![true; prep.meshes.len()];
     let force: Vec<f64> = sys.force.iter().map(|f| f * scale).collect();
     for _ in 0..4 * prep.meshes.len() + 8 {
         let mut s2 = sys.clone();
         s2.meshes = super::setup::expanded_couplings(sys, &prep.meshes);
         let mut f = force.clone();
+        let mut springs = Vec::with_capacity(prep.meshes.len());
         for ((c, p), a) in s2.meshes.iter_mut().zip(&prep.meshes).zip(&active) {
-            c.mesh_stiffness = if *a { p.k_mean } else { 0.0 };
-            if *a {
-                for &(i, v) in &p.g {
-                    f[i] += p.k_mean * (p.b + p.gap + p.e0) * v;
-                }
+            let k = if *a { p.k_mean } else { 0.0 };
+            c.mesh_stiffness = k;
+            let o = p.b + p.gap + p.e0;
+            for &(i, v) in &p.g {
+                f[i] += k * o * v;
             }
+            springs.push((k, p.g.as_slice(), o));
         }
-        let u = crate::solve::statics::statics_with_force(&s2, &f)?.displacement;
+        let (u, twist) = twisted_statics(&springs, &tw, &f, |rhs| {
+            Ok(crate::solve::statics::statics_with_force(&s2, rhs)?.displacement)
+        })?;
+        // The pair compression of each slice: its deflection less its mesh's hub twist.
         let d: Vec<f64> = prep
             .meshes
             .iter()
-            .map(|p| super::space::apply(&p.g, &u))
+            .zip(&twist)
+            .map(|(p, t)| super::space::apply(&p.g, &u) - t)
             .collect();
         let next: Vec<bool> = prep
             .meshes
@@ -523,5 +556,224 @@ impl FaceSolve {
             m += z * st.corr;
         }
         (f, m)
+    }
+}
+
+/// The sliced meshes whose slices share a hub twist (THEORY.md §D.6): (first spring, slice
+/// count, c_hub in m/N along the normal) of each.
+pub(crate) fn twist_groups(meshes: &[MeshPrep]) -> Vec<(usize, usize, f64)> {
+    groups(meshes)
+        .into_iter()
+        .filter(|&(start, len)| len > 1 && meshes[start].twist > 0.0)
+        .map(|(start, len)| (start, len, meshes[start].twist))
+        .collect()
+}
+
+/// A linear statics with the hub twists in series with the slices (THEORY.md §D.6). Spring j
+/// carries k_j (N/m; 0 when out of contact) along g_j with the offset o_j (m; its force k_j·o_j·g_j
+/// is already in `f`); the slices of twisted group G feel the common twist t_G:
+/// u = S(f + Σ_G t_G d_G) with d_G = Σ_{j∈G} k_j g_j, and t_G = c_G Σ_{j∈G} k_j (g_jᵀu − t_G − o_j).
+/// Linear in t, so one solve per group and a small dense system. `solve` is u = S·rhs. Returns
+/// u and the twist (m) of each spring's group (0 outside them).
+pub(crate) fn twisted_statics(
+    springs: &[(f64, &[(usize, f64)], f64)],
+    tw: &[(usize, usize, f64)],
+    f: &[f64],
+    mut solve: impl FnMut(&[f64]) -> Result<Vec<f64>, DynamicsError>,
+) -> Result<(Vec<f64>, Vec<f64>), DynamicsError> {
+    let mut u = solve(f)?;
+    let mut twist = vec![0.0; springs.len()];
+    if tw.is_empty() {
+        return Ok((u, twist));
+    }
+    let ng = tw.len();
+    let gdot = |start: usize, len: usize, x: &[f64]| -> f64 {
+        springs[start..start + len]
+            .iter()
+            .map(|(k, g, _)| k * super::space::apply(g, x))
+            .sum()
+    };
+    let mut unit = Vec::with_capacity(ng);
+    for &(start, len, _) in tw {
+        let mut d = vec![0.0; f.len()];
+        for (k, g, _) in &springs[start..start + len] {
+            for &(i, v) in *g {
+                d[i] += k * v;
+            }
+        }
+        unit.push(solve(&d)?);
+    }
+    let mut a = vec![0.0; ng * ng];
+    let mut rhs = vec![0.0; ng];
+    for (gi, &(start, len, c)) in tw.iter().enumerate() {
+        let kg: f64 = springs[start..start + len].iter().map(|s| s.0).sum();
+        let ko: f64 = springs[start..start + len].iter().map(|s| s.0 * s.2).sum();
+        for (hi, uh) in unit.iter().enumerate() {
+            a[gi * ng + hi] = -c * gdot(start, len, uh) + if gi == hi { 1.0 + c * kg } else { 0.0 };
+        }
+        rhs[gi] = c * (gdot(start, len, &u) - ko);
+    }
+    let mut t = vec![0.0; ng];
+    if !super::crossing::gauss(ng, &mut a, &mut rhs, &mut t) {
+        return Err(DynamicsError::Numeric(
+            "the hub twists of the sliced meshes gave a singular static system".into(),
+        ));
+    }
+    for ((&(start, len, _), tg), ug) in tw.iter().zip(&t).zip(&unit) {
+        for (x, y) in u.iter_mut().zip(ug) {
+            *x += tg * y;
+        }
+        twist[start..start + len].iter_mut().for_each(|v| *v = *tg);
+    }
+    Ok((u, twist))
+}
+
+/// The root of a continuous, increasing g with slope ≥ 1 (the twist equation
+/// g(t) = t − c·F(t), F non-increasing; THEORY.md §D.6) from `t0`: t1 = t0 − g(t0) brackets the
+/// root with t0, then Illinois regula falsi, exact in one step where g is affine. `None` when
+/// `g` fails or 80 rounds do not reach |g| ≤ `tol`.
+pub(crate) fn increasing_root(
+    t0: f64,
+    tol: f64,
+    mut g: impl FnMut(f64) -> Option<f64>,
+) -> Option<f64> {
+    let g0 = g(t0)?;
+    if g0.abs() <= tol {
+        return Some(t0);
+    }
+    let t1 = t0 - g0;
+    let g1 = g(t1)?;
+    if g1.abs() <= tol {
+        return Some(t1);
+    }
+    let (mut a, mut ga, mut b, mut gb) = (t0, g0, t1, g1);
+    for _ in 0..80 {
+        let mut t = b - gb * (b - a) / (gb - ga);
+        let (lo, hi) = (a.min(b), a.max(b));
+        if !(t.is_finite() && t > lo && t < hi) || (ga > 0.0) == (gb > 0.0) {
+            t = 0.5 * (a + b);
+        }
+        let gt = g(t)?;
+        if gt.abs() <= tol {
+            return Some(t);
+        }
+        if (gt > 0.0) == (gb > 0.0) {
+            ga *= 0.5;
+        } else {
+            (a, ga) = (b, gb);
+        }
+        (b, gb) = (t, gt);
+    }
+    None
+}
+
+/// The per-step solve of the hub twists in series with sliced meshes (THEORY.md §D.6) around a
+/// branch solve: the twist t_G of mesh G is an elastic offset common to its slices (added to
+/// each slice's e, not to the excitation its damper sees), with t_G = c_G·Σ_{j∈G} f_el,j. For a
+/// given t the step is the branch solve of the slices (exact); t − c·F(t) is increasing with
+/// slope ≥ 1 (F is the derivative of a convex function of t), and affine while no slice changes
+/// branch, so [`increasing_root`] takes three branch solves in a step without a contact change.
+/// The step's state is restored before each try; several twisted meshes are solved in turn
+/// until all hold.
+#[derive(Clone, Debug)]
+pub(crate) struct TwistSolve {
+    groups: Vec<(usize, usize, f64)>,
+    snap: Vec<super::laws::MeshStep>,
+    base: Vec<f64>,
+    t: Vec<f64>,
+}
+
+impl TwistSolve {
+    /// For the `groups` of a run's springs `meshes`; `None` when no sliced mesh has a twist.
+    pub(crate) fn new(
+        meshes: &[super::laws::MeshRt],
+        groups: &[(usize, usize)],
+    ) -> Option<TwistSolve> {
+        let tw: Vec<(usize, usize, f64)> = groups
+            .iter()
+            .filter(|&&(start, len)| len > 1 && meshes[start].twist > 0.0)
+            .map(|&(start, len)| (start, len, meshes[start].twist))
+            .collect();
+        (!tw.is_empty()).then(|| TwistSolve {
+            t: vec![0.0; tw.len()],
+            groups: tw,
+            snap: vec![super::laws::MeshStep::default(); meshes.len()],
+            base: vec![0.0; meshes.len()],
+        })
+    }
+
+    /// Solve the step `steps` (predictor values and offsets without the twist set) with
+    /// `inner`, the branch solve for given offsets; false when `inner` fails or the twist does
+    /// not settle. On success each slice of a twisted mesh holds its twist in `twist` and `e`.
+    pub(crate) fn solve(
+        &mut self,
+        steps: &mut [super::laws::MeshStep],
+        mut inner: impl FnMut(&mut [super::laws::MeshStep]) -> bool,
+    ) -> bool {
+        let TwistSolve {
+            groups,
+            snap,
+            base,
+            t,
+        } = self;
+        snap.copy_from_slice(steps);
+        for (b, s) in base.iter_mut().zip(steps.iter()) {
+            *b = s.e;
+        }
+        for (tg, &(start, _, _)) in t.iter_mut().zip(groups.iter()) {
+            *tg = steps[start].twist;
+        }
+        let ng = groups.len();
+        let sweeps = if ng == 1 { 1 } else { 40 };
+        let force = |steps: &[super::laws::MeshStep], start: usize, len: usize| -> f64 {
+            steps[start..start + len].iter().map(|s| s.elastic).sum()
+        };
+        let tols: Vec<f64> = groups
+            .iter()
+            .zip(t.iter())
+            .map(|(&(start, len, c), tg)| {
+                let f: f64 = snap[start..start + len]
+                    .iter()
+                    .map(|s| s.elastic.abs())
+                    .sum();
+                1e-12 * (tg.abs() + c * f) + 1e-20
+            })
+            .collect();
+        for _ in 0..sweeps {
+            for gi in 0..ng {
+                let (start, len, c) = groups[gi];
+                let root = increasing_root(t[gi], tols[gi], |tv| {
+                    t[gi] = tv;
+                    steps.copy_from_slice(snap);
+                    for (&(s0, l0, _), th) in groups.iter().zip(t.iter()) {
+                        for i in s0..s0 + l0 {
+                            steps[i].e = base[i] + th;
+                        }
+                    }
+                    inner(steps).then(|| tv - c * force(steps, start, len))
+                });
+                match root {
+                    Some(r) => t[gi] = r,
+                    None => return false,
+                }
+            }
+            let held =
+                groups
+                    .iter()
+                    .zip(t.iter())
+                    .zip(&tols)
+                    .all(|((&(start, len, c), tg), tol)| {
+                        (tg - c * force(steps, start, len)).abs() <= *tol
+                    });
+            if held {
+                for (&(start, len, _), tg) in groups.iter().zip(t.iter()) {
+                    steps[start..start + len]
+                        .iter_mut()
+                        .for_each(|s| s.twist = *tg);
+                }
+                return true;
+            }
+        }
+        false
     }
 }

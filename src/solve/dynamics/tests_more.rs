@@ -153,6 +153,7 @@ fn train_spec() -> GearboxSpec {
             backlash: 0.0,
             driving,
             contact_offset: 0.0,
+            hub_compliance: 0.0,
         }
     };
     let brg = |name: &str, shaft: &str, at: f64| BearingSpec {
