@@ -74,15 +74,32 @@ plot(series(rpm_axis, centroid.to_array().map(|v| (v - 0.5 * b) / mm), #{ name: 
 let total = 0.0;
 for v in aligned.load.to_array() { total += v; }
 assert_close(total, torque / (pair.pinion.base_radius * cos(pair.base_helix_angle)), 1e-6, "Σ slice loads = normal mesh force");
-// The sliced statics against the flexible-shaft LTCA, slice by slice. A known gap (issue 12,
-// open; docs/VALIDATION.md): each slice spring takes k/n of the whole mesh stiffness, which
-// holds the gear bodies' hub twist (THEORY.md §A.10) — a compliance of the whole mesh that gives
-// no tilt — so the slices are too soft in tilt and the sliced load is less skewed than the
-// LTCA's (about 0.13 of a share at the loaded end with the paper's 20 mm bores). Both still put
-// the load at the same end of the face.
-let worst = 0.0;
-for j in 0..n { worst = max(worst, abs(sliced_share[j] - ltca_share[j])); }
-print(`largest share difference, sliced statics against the LTCA: ${fmt(worst)}`);
+// The sliced statics against the LTCA, slice by slice. The slice springs carry the tooth pairs'
+// stiffness and the gear bodies' hub twist (THEORY.md §A.10) sits in series with all of them —
+// it moves the whole face alike and gives no tilt (THEORY.md §D.6) — as in the LTCA. Fed with
+// the sliced statics' own tilt (misalignment −τ·b) the LTCA gives the same load shares to
+// 0.01 (a tenth of a share; what is left is the LTCA's phase-dependent slice stiffness of the
+// helical contact lines against the uniform slices).
+let own = pair.ste(#{ torque: torque, slices: ltca_slices, misalignment: -aligned.tilt * b });
+let sum_own = own.face_load(0);
+for i in 1..own.k.len { sum_own = sum_own + own.face_load(i); }
+let lo = sum_own.to_array();
+let own_ltca = [];
+for j in 0..n {
+    let s = 0.0;
+    for q in 0..per { s += lo[j * per + q]; }
+    own_ltca.push(s);
+}
+let own_share = share.call(own_ltca);
+let worst = |x, y| { let w = 0.0; for j in 0..n { w = max(w, abs(x[j] - y[j])); } w };
+print(`largest share difference, sliced statics against the LTCA at the same tilt: ${fmt(worst.call(sliced_share, own_share))}`);
+assert(worst.call(sliced_share, own_share) < 0.01, "the sliced statics and the LTCA at the same tilt agree on the face load");
+// The flexible-shaft LTCA takes the tilt of the single-spring statics, which has no mesh tilt
+// stiffness (17.9 µm against the sliced b·τ ≈ 10.5 µm): its load is more skewed, by what that
+// larger tilt makes in the LTCA itself (the two LTCA runs against each other), to 0.01.
+let flex_gap = worst.call(sliced_share, ltca_share);
+print(`largest share difference, sliced statics against the flexible-shaft LTCA: ${fmt(flex_gap)}; sliced tilt × b ${fmt(-aligned.tilt * b / um)} µm`);
+assert(abs(flex_gap - worst.call(ltca_share, own_share)) < 0.01, "the flexible-shaft LTCA differs by its larger tilt");
 assert(sliced_share[0] > sliced_share[n - 1] && ltca_share[0] > ltca_share[n - 1], "both load the same end of the face");
 // A gap that opens the low-z end moves the centroid towards the high-z end.
 assert(skewed.centroid > aligned.centroid, "the lead correction moves the load towards the closed end");

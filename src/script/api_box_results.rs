@@ -3,7 +3,7 @@
 
 use super::api_box::Gearbox;
 use super::args::{count, engine_err, fail, Opts, RResult};
-use super::{def, getter, Ctx};
+use super::{def, getter};
 use crate::fe::System;
 use crate::geometry::Pair;
 use crate::plot::LinePlot;
@@ -219,7 +219,7 @@ fn section_series(s: &Static, shaft: &str, what: &str) -> RResult<Series> {
 }
 
 /// Register modes and statics.
-pub fn register(engine: &mut Engine, ctx: &Ctx) {
+pub fn register(engine: &mut Engine) {
     engine.register_type_with_name::<Modes>("modes");
     engine.register_type_with_name::<Static>("static_solution");
     register_modes(engine);

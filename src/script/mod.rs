@@ -262,7 +262,7 @@ pub fn engine(ctx: &Ctx) -> Engine {
     api_sweep::register(&mut engine, ctx);
     api_oned::register(&mut engine, ctx);
     api_box::register(&mut engine, ctx);
-    api_box_results::register(&mut engine, ctx);
+    api_box_results::register(&mut engine);
     api_box_runs::register(&mut engine, ctx);
     api_examples::register(&mut engine);
     api_dyn::register(&mut engine, ctx);

@@ -496,3 +496,54 @@ fn expand_puts_the_slices_symmetrically_about_the_face_centre() {
     assert_eq!(again.len(), 4);
     assert_eq!(again[2].g, prep.meshes[2].g);
 }
+
+#[test]
+fn a_damped_steady_run_of_twisting_slices_settles_on_the_face_statics() {
+    // The paper gearbox at 100 N·m (20 mm bores: the hub twist is 67 % of the mesh compliance),
+    // 10 slices at the mean stiffness, mesh damping ratio 0.2, 300 rpm for 0.3 s. The run's
+    // branch solve with the twist in series (`TwistSolve`, THEORY.md §D.6) and the static
+    // active-set solve (`face_statics`, `twisted_statics`) are separate codes; with a constant
+    // load and stiffness the run must settle on the static face load. It starts from the
+    // static parts with every slice in contact while two are unloaded in the statics; the mesh
+    // modes' transient decays with ζ = 0.2, but slow, lightly damped modes of the shafts
+    // (period ≈ 0.15 s) keep swinging the total by ±0.5 % and the tilt a little. The contact
+    // set does not change, so the statics are linear in the load and the load *shares* do not
+    // depend on the total: the shares of the last sample must equal the static shares. Worst
+    // share difference measured 7.3e-4 at 0.1 s and 9.5e-5 at 0.3 s (falling); tolerance
+    // 5e-4, against the 0.06 that the slices without the twist in series (k/n) would move them.
+    let (_, sys) = paper_system();
+    let n = 10;
+    let stat = &face_statics(&sys, &sliced(n), 1.0).unwrap()[0];
+    let total: f64 = stat.loads.iter().sum();
+    let mut p = sliced(n);
+    p.meshes[0].damping = Some(MeshDamping::Ratio(0.2));
+    p.probes = (0..n)
+        .map(|j| Probe::mesh("pinion/wheel", MeshQuantity::SliceLoad(j)))
+        .collect();
+    let sweep = SpeedProfile::Constant {
+        speed: 300.0 * RPM,
+        duration: 0.3,
+    };
+    let r = simulate(&sys, &sweep, &p, &Control::none()).unwrap();
+    let loads: Vec<f64> = (0..n)
+        .map(|j| {
+            *r.probe(&format!("slice load {j} `pinion/wheel`"))
+                .unwrap()
+                .y
+                .last()
+                .unwrap()
+        })
+        .collect();
+    let run_total: f64 = loads.iter().sum();
+    let worst = (0..n).fold(0.0f64, |w, j| {
+        w.max((loads[j] / run_total - stat.loads[j] / total).abs())
+    });
+    eprintln!(
+        "worst share difference {worst:.2e}; total {run_total:.2} N in the run, {total:.2} N static; energy error {:.2e}",
+        r.run.energy.energy_error
+    );
+    assert!(worst < 5e-4, "{worst}");
+    for j in (0..n).filter(|&j| stat.loads[j] == 0.0) {
+        assert_eq!(loads[j], 0.0, "slice {j} stays open");
+    }
+}
