@@ -16,11 +16,11 @@ let b = pair.face_width;
 
 // --- statics: the load across the face -------------------------------------------------------
 // Aligned gears (the shafts bend under load and tilt the gears: the load goes to the low-z end),
-// a 10 µm lead correction that opens the low-z end against that tilt, and the same with 5 µm of
+// a 10 µm lead correction that opens the low-z end against that tilt, and the same with 3 µm of
 // lead crowning on top.
 let aligned = box.face_load(pair, #{ slices: n });
 let skewed = box.face_load(pair, #{ slices: n, misalignment: -10*um });
-let crowned = box.face_load(pair, #{ slices: n, misalignment: -10*um, crowning: 5*um });
+let crowned = box.face_load(pair, #{ slices: n, misalignment: -10*um, crowning: 3*um });
 for c in [["aligned", aligned], ["misaligned 10 µm", skewed], ["misaligned + crowned", crowned]] {
     let f = c[1];
     print(`${c[0]}: load centroid ${fmt((f.centroid - 0.5 * b) / mm)} mm off the face centre, tilt ${fmt(f.tilt / 1e-6)} µrad, ${f.in_contact} of ${n} slices in contact`);
@@ -47,7 +47,7 @@ let ltca_share = share.call(ltca);
 plot([series(z, sliced_share, #{ name: "sliced 3D statics", x_name: "face position z", x_unit: "mm" }),
       series(z, ltca_share, #{ name: "LTCA, flexible-shaft misalignment", x_name: "face position z", x_unit: "mm" }),
       series(z, share.call(skewed.load.to_array()), #{ name: "sliced, 10 µm lead correction", x_name: "face position z", x_unit: "mm" }),
-      series(z, share.call(crowned.load.to_array()), #{ name: "sliced, lead correction + 5 µm crowning", x_name: "face position z", x_unit: "mm" })],
+      series(z, share.call(crowned.load.to_array()), #{ name: "sliced, lead correction + 3 µm crowning", x_name: "face position z", x_unit: "mm" })],
      #{ title: "Load share per slice across the face (100 N·m)", y_label: "share of the mesh load (–)" }).save("14_face_load.svg");
 
 // --- a short run-up: the dynamic face load ------------------------------------------------------
@@ -106,6 +106,7 @@ assert(skewed.centroid > aligned.centroid, "the lead correction moves the load t
 // Symmetric crowning with every slice in contact leaves the moment and the total, hence the
 // centroid, where they were (Σ k_j C_j ζ_j = 0 by symmetry; roundoff, 1e-9), but unloads both
 // face ends.
+assert(crowned.in_contact == n, "3 µm of crowning keeps every slice in contact");
 assert_close(crowned.centroid, skewed.centroid, 1e-9, "crowning keeps the centroid while all slices touch");
 let ends = |f| { let a = f.load.to_array(); a[0] + a[a.len() - 1] };
 assert(ends.call(crowned) < ends.call(skewed), "crowning unloads the face ends");
