@@ -320,12 +320,16 @@ fn step_loop(
         } else if let Some(f) = face.as_mut() {
             // One mesh cut into slices: the structured solve, the general one for the steps
             // it hands on; the update needs only A⁻¹g and A⁻¹h (THEORY.md §D.6).
-            let mut branch = |st: &mut [super::laws::MeshStep]| {
-                f.solve(meshes, st, a1) || solve_many(meshes, st, cap, a1, &mut scratch)
-            };
-            let ok = match twist.as_mut() {
-                Some(tw) => tw.solve(&mut steps, branch),
-                None => branch(&mut steps),
+            // The structured solve holds the hub twist itself (rank one on its branch set); a
+            // step it hands on takes the general solve inside the twist's root search.
+            let ok = f.solve(meshes, &mut steps, a1) || {
+                let mut branch = |st: &mut [super::laws::MeshStep]| {
+                    solve_many(meshes, st, cap, a1, &mut scratch)
+                };
+                match twist.as_mut() {
+                    Some(tw) => tw.solve(&mut steps, branch),
+                    None => branch(&mut steps),
+                }
             };
             if !ok {
                 return Err(DynamicsError::Numeric(format!("the coupled branch solve of {nm} slices found no consistent contact state at t = {t} s")));

@@ -382,8 +382,11 @@ fn collect_faces(
 /// V = [1, ζ] (m×2) and S the 2×2 compliance of (g, h). The predictor deflections need six
 /// functionals instead of 3m, the branch solve's linear system (I + C D) δ = d0 − Cβ is solved
 /// by Woodbury in O(m), and the update is two vectors: u = y − A⁻¹g Σf̃_j − A⁻¹h Σζ_j f̃_j.
-/// Exact, as the m×m solve; a step where a slice changes branch, or whose active set does not
-/// settle, is handed to the general solve (`laws::solve_many`).
+/// With a hub twist c in series the twist t = w(aᵀδ + B) (a_j the elastic slopes, B = Σ b_el,j,
+/// w = c/(1 + cΣa)) is eliminated on the branch set: D → D − w a aᵀ and β → β − wB a, still
+/// rank 2 + diagonal, so the same O(m) solve (THEORY.md §D.6). Exact, as the m×m solve; a step
+/// where a slice changes branch, or whose active set does not settle, is handed to the general
+/// solve (`laws::solve_many`, inside [`TwistSolve`] when there is a twist).
 #[derive(Clone, Debug)]
 pub(crate) struct FaceSolve {
     g: Vec<(usize, f64)>,
@@ -396,6 +399,8 @@ pub(crate) struct FaceSolve {
     state: Vec<i8>,
     r: Vec<f64>,
     delta: Vec<f64>,
+    /// Hub-twist compliance in series with the slices (m/N; 0 without one).
+    twist: f64,
 }
 
 impl FaceSolve {
@@ -439,6 +444,7 @@ impl FaceSolve {
             state: vec![1; n],
             r: vec![0.0; n],
             delta: vec![0.0; n],
+            twist: meshes[0].twist,
         })
     }
 
@@ -476,13 +482,19 @@ impl FaceSolve {
         for (st, s) in self.state.iter_mut().zip(steps.iter()) {
             *st = s.state;
         }
+        let c = self.twist;
         let mut found = false;
+        let mut tw = 0.0;
         for _ in 0..8 {
-            // Vᵀβ and Vᵀ D V.
+            // Vᵀβ, Vᵀ D V and, for the hub twist, Vᵀa (a_j the elastic slopes), B = Σ b_el,j and
+            // w = c/(1 + cΣa): the twist t = w(aᵀδ + B) turns D into M = D − w a aᵀ and β into
+            // β − w B a (THEORY.md §D.6).
             let (mut b0, mut b1) = (0.0, 0.0);
             let (mut d00, mut d01, mut d11) = (0.0, 0.0, 0.0);
+            let (mut a0, mut a1v, mut bel) = (0.0, 0.0, 0.0);
             for j in 0..n {
-                let (al, be) = alpha_beta(&meshes[j], &steps[j], self.state[j], a1);
+                let st = self.state[j];
+                let (al, be) = alpha_beta(&meshes[j], &steps[j], st, a1);
                 let z = self.zeta[j];
                 let d = al - meshes[j].kappa;
                 b0 += be;
@@ -490,20 +502,34 @@ impl FaceSolve {
                 d00 += d;
                 d01 += d * z;
                 d11 += d * z * z;
+                if c > 0.0 && st != 0 {
+                    let k = steps[j].k;
+                    a0 += k;
+                    a1v += z * k;
+                    bel -= k * (steps[j].e + f64::from(st) * meshes[j].b);
+                }
             }
-            // r = d0 − V S Vᵀβ, and Vᵀ D r.
+            let w = if c > 0.0 { c / (1.0 + c * a0) } else { 0.0 };
+            let (b0, b1) = (b0 - w * bel * a0, b1 - w * bel * a1v);
+            let (d00, d01, d11) = (d00 - w * a0 * a0, d01 - w * a0 * a1v, d11 - w * a1v * a1v);
+            // r = d0 − V S Vᵀβ', and Vᵀ M r.
             let (p0, p1) = (s0 * b0 + s1 * b1, s1 * b0 + s2 * b1);
-            let (mut q0, mut q1) = (0.0, 0.0);
+            let (mut q0, mut q1, mut ar) = (0.0, 0.0, 0.0);
             for j in 0..n {
                 let z = self.zeta[j];
                 let r = steps[j].d0 - p0 - z * p1;
-                let (al, _) = alpha_beta(&meshes[j], &steps[j], self.state[j], a1);
+                let st = self.state[j];
+                let (al, _) = alpha_beta(&meshes[j], &steps[j], st, a1);
                 let d = al - meshes[j].kappa;
                 self.r[j] = r;
                 q0 += d * r;
                 q1 += d * z * r;
+                if c > 0.0 && st != 0 {
+                    ar += steps[j].k * r;
+                }
             }
-            // (I + VᵀDV S) c = VᵀD r; δ = r − V S c.
+            let (q0, q1) = (q0 - w * a0 * ar, q1 - w * a1v * ar);
+            // (I + VᵀMV S) c = VᵀM r; δ = r − V S c.
             let m00 = 1.0 + d00 * s0 + d01 * s1;
             let m01 = d00 * s1 + d01 * s2;
             let m10 = d01 * s0 + d11 * s1;
@@ -515,14 +541,21 @@ impl FaceSolve {
             let c0 = (q0 * m11 - m01 * q1) / det;
             let c1 = (m00 * q1 - m10 * q0) / det;
             let (t0, t1) = (s0 * c0 + s1 * c1, s1 * c0 + s2 * c1);
-            let mut consistent = true;
+            let mut ad = 0.0;
             for j in 0..n {
                 let d = self.r[j] - t0 - self.zeta[j] * t1;
                 self.delta[j] = d;
-                let c = classify(d - steps[j].e, meshes[j].b);
-                if c != self.state[j] {
+                if c > 0.0 && self.state[j] != 0 {
+                    ad += steps[j].k * d;
+                }
+            }
+            tw = w * (ad + bel);
+            let mut consistent = true;
+            for j in 0..n {
+                let cl = classify(self.delta[j] - steps[j].e - tw, meshes[j].b);
+                if cl != self.state[j] {
                     consistent = false;
-                    self.state[j] = c;
+                    self.state[j] = cl;
                 }
             }
             if consistent {
@@ -534,6 +567,8 @@ impl FaceSolve {
             return false;
         }
         for j in 0..n {
+            steps[j].e += tw;
+            steps[j].twist = if c > 0.0 { tw } else { 0.0 };
             super::laws::finish(
                 &meshes[j],
                 &mut steps[j],
