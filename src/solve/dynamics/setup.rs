@@ -314,7 +314,7 @@ pub(crate) fn static_parts(
     let mut s2 = sys.clone();
     s2.meshes = expanded_couplings(sys, meshes);
     let tw = super::slices::twist_groups(meshes);
-    let springs = |o: &dyn Fn(&MeshPrep) -> f64| -> Vec<(f64, &[(usize, f64)], f64)> {
+    let springs = |o: &dyn Fn(&MeshPrep) -> f64| -> Vec<super::slices::StaticSpring> {
         meshes
             .iter()
             .map(|p| (p.k_mean, p.g.as_slice(), o(p)))
@@ -428,6 +428,7 @@ pub(crate) fn full_space(
 }
 
 /// The initial state (x, v) in the space.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn initial_state(
     sys: &System,
     space: &Space,

@@ -542,11 +542,11 @@ impl FaceSolve {
             let c1 = (m00 * q1 - m10 * q0) / det;
             let (t0, t1) = (s0 * c0 + s1 * c1, s1 * c0 + s2 * c1);
             let mut ad = 0.0;
-            for j in 0..n {
-                let d = self.r[j] - t0 - self.zeta[j] * t1;
-                self.delta[j] = d;
-                if c > 0.0 && self.state[j] != 0 {
-                    ad += steps[j].k * d;
+            let rows = self.delta.iter_mut().zip(&self.r).zip(&self.zeta);
+            for (((dj, r), z), (st, s)) in rows.zip(self.state.iter().zip(steps.iter())) {
+                *dj = r - t0 - z * t1;
+                if c > 0.0 && *st != 0 {
+                    ad += s.k * *dj;
                 }
             }
             tw = w * (ad + bel);
@@ -604,6 +604,9 @@ pub(crate) fn twist_groups(meshes: &[MeshPrep]) -> Vec<(usize, usize, f64)> {
         .collect()
 }
 
+/// One spring of [`twisted_statics`]: stiffness k_j (N/m), vector g_j, offset o_j (m).
+pub(crate) type StaticSpring<'a> = (f64, &'a [(usize, f64)], f64);
+
 /// A linear statics with the hub twists in series with the slices (THEORY.md §D.6). Spring j
 /// carries k_j (N/m; 0 when out of contact) along g_j with the offset o_j (m; its force k_j·o_j·g_j
 /// is already in `f`); the slices of twisted group G feel the common twist t_G:
@@ -611,7 +614,7 @@ pub(crate) fn twist_groups(meshes: &[MeshPrep]) -> Vec<(usize, usize, f64)> {
 /// Linear in t, so one solve per group and a small dense system. `solve` is u = S·rhs. Returns
 /// u and the twist (m) of each spring's group (0 outside them).
 pub(crate) fn twisted_statics(
-    springs: &[(f64, &[(usize, f64)], f64)],
+    springs: &[StaticSpring],
     tw: &[(usize, usize, f64)],
     f: &[f64],
     mut solve: impl FnMut(&[f64]) -> Result<Vec<f64>, DynamicsError>,
