@@ -16,11 +16,11 @@ let b = pair.face_width;
 
 // --- statics: the load across the face -------------------------------------------------------
 // Aligned gears (the shafts bend under load and tilt the gears: the load goes to the low-z end),
-// a 10 µm lead correction that opens the low-z end against that tilt, and the same with 5 µm of
+// a 10 µm lead correction that opens the low-z end against that tilt, and the same with 3 µm of
 // lead crowning on top.
 let aligned = box.face_load(pair, #{ slices: n });
 let skewed = box.face_load(pair, #{ slices: n, misalignment: -10*um });
-let crowned = box.face_load(pair, #{ slices: n, misalignment: -10*um, crowning: 5*um });
+let crowned = box.face_load(pair, #{ slices: n, misalignment: -10*um, crowning: 3*um });
 for c in [["aligned", aligned], ["misaligned 10 µm", skewed], ["misaligned + crowned", crowned]] {
     let f = c[1];
     print(`${c[0]}: load centroid ${fmt((f.centroid - 0.5 * b) / mm)} mm off the face centre, tilt ${fmt(f.tilt / 1e-6)} µrad, ${f.in_contact} of ${n} slices in contact`);
@@ -47,7 +47,7 @@ let ltca_share = share.call(ltca);
 plot([series(z, sliced_share, #{ name: "sliced 3D statics", x_name: "face position z", x_unit: "mm" }),
       series(z, ltca_share, #{ name: "LTCA, flexible-shaft misalignment", x_name: "face position z", x_unit: "mm" }),
       series(z, share.call(skewed.load.to_array()), #{ name: "sliced, 10 µm lead correction", x_name: "face position z", x_unit: "mm" }),
-      series(z, share.call(crowned.load.to_array()), #{ name: "sliced, lead correction + 5 µm crowning", x_name: "face position z", x_unit: "mm" })],
+      series(z, share.call(crowned.load.to_array()), #{ name: "sliced, lead correction + 3 µm crowning", x_name: "face position z", x_unit: "mm" })],
      #{ title: "Load share per slice across the face (100 N·m)", y_label: "share of the mesh load (–)" }).save("14_face_load.svg");
 
 // --- a short run-up: the dynamic face load ------------------------------------------------------
@@ -74,21 +74,39 @@ plot(series(rpm_axis, centroid.to_array().map(|v| (v - 0.5 * b) / mm), #{ name: 
 let total = 0.0;
 for v in aligned.load.to_array() { total += v; }
 assert_close(total, torque / (pair.pinion.base_radius * cos(pair.base_helix_angle)), 1e-6, "Σ slice loads = normal mesh force");
-// The sliced statics against the flexible-shaft LTCA, slice by slice. A known gap (issue 12,
-// open; docs/VALIDATION.md): each slice spring takes k/n of the whole mesh stiffness, which
-// holds the gear bodies' hub twist (THEORY.md §A.10) — a compliance of the whole mesh that gives
-// no tilt — so the slices are too soft in tilt and the sliced load is less skewed than the
-// LTCA's (about 0.13 of a share at the loaded end with the paper's 20 mm bores). Both still put
-// the load at the same end of the face.
-let worst = 0.0;
-for j in 0..n { worst = max(worst, abs(sliced_share[j] - ltca_share[j])); }
-print(`largest share difference, sliced statics against the LTCA: ${fmt(worst)}`);
+// The sliced statics against the LTCA, slice by slice. The slice springs carry the tooth pairs'
+// stiffness and the gear bodies' hub twist (THEORY.md §A.10) sits in series with all of them —
+// it moves the whole face alike and gives no tilt (THEORY.md §D.6) — as in the LTCA. Fed with
+// the sliced statics' own tilt (misalignment −τ·b) the LTCA gives the same load shares to
+// 0.01 (a tenth of a share; what is left is the LTCA's phase-dependent slice stiffness of the
+// helical contact lines against the uniform slices).
+let own = pair.ste(#{ torque: torque, slices: ltca_slices, misalignment: -aligned.tilt * b });
+let sum_own = own.face_load(0);
+for i in 1..own.k.len { sum_own = sum_own + own.face_load(i); }
+let lo = sum_own.to_array();
+let own_ltca = [];
+for j in 0..n {
+    let s = 0.0;
+    for q in 0..per { s += lo[j * per + q]; }
+    own_ltca.push(s);
+}
+let own_share = share.call(own_ltca);
+let worst = |x, y| { let w = 0.0; for j in 0..n { w = max(w, abs(x[j] - y[j])); } w };
+print(`largest share difference, sliced statics against the LTCA at the same tilt: ${fmt(worst.call(sliced_share, own_share))}`);
+assert(worst.call(sliced_share, own_share) < 0.01, "the sliced statics and the LTCA at the same tilt agree on the face load");
+// The flexible-shaft LTCA takes the tilt of the single-spring statics, which has no mesh tilt
+// stiffness (17.9 µm against the sliced b·τ ≈ 10.5 µm): its load is more skewed, by what that
+// larger tilt makes in the LTCA itself (the two LTCA runs against each other), to 0.01.
+let flex_gap = worst.call(sliced_share, ltca_share);
+print(`largest share difference, sliced statics against the flexible-shaft LTCA: ${fmt(flex_gap)}; sliced tilt × b ${fmt(-aligned.tilt * b / um)} µm`);
+assert(abs(flex_gap - worst.call(ltca_share, own_share)) < 0.01, "the flexible-shaft LTCA differs by its larger tilt");
 assert(sliced_share[0] > sliced_share[n - 1] && ltca_share[0] > ltca_share[n - 1], "both load the same end of the face");
 // A gap that opens the low-z end moves the centroid towards the high-z end.
 assert(skewed.centroid > aligned.centroid, "the lead correction moves the load towards the closed end");
 // Symmetric crowning with every slice in contact leaves the moment and the total, hence the
 // centroid, where they were (Σ k_j C_j ζ_j = 0 by symmetry; roundoff, 1e-9), but unloads both
 // face ends.
+assert(crowned.in_contact == n, "3 µm of crowning keeps every slice in contact");
 assert_close(crowned.centroid, skewed.centroid, 1e-9, "crowning keeps the centroid while all slices touch");
 let ends = |f| { let a = f.load.to_array(); a[0] + a[a.len() - 1] };
 assert(ends.call(crowned) < ends.call(skewed), "crowning unloads the face ends");

@@ -35,13 +35,6 @@ fn run(
 ) -> RResult<Run3d> {
     let sys = b.system()?;
     let params = params_of(b, &sys, map)?;
-    for (i, law) in params.meshes.iter().enumerate() {
-        if law.slices.as_ref().is_some_and(|f| f.count > 1) {
-            if let Some(w) = super::api_dyn_opts::hub_twist_warning(b, &sys, i) {
-                super::warn_call(ctx, nc, &w);
-            }
-        }
-    }
     let r = dynamics::simulate(&sys, sweep, &params, &run_control::control())
         .map_err(|e| b.located(&e.to_string()))?;
     super::api_oned_results::warn_run(ctx, nc, &r.run);
@@ -146,7 +139,7 @@ fn register_simulate(engine: &mut Engine, ctx: &Ctx) {
         |n: Dynamic| -> RResult<Reduction> { Ok(Reduction::Modes(count(&n, "modes: n", 1)?)) });
     for (params, doc) in [
         (&["box: &mut gearbox", "sweep: sweep", "dynamics_results"][..], "Integrate the 3D gearbox through a speed sweep (Newmark average acceleration, rank-one mesh updates, exact backlash solve; 32 steps per mesh period at the top speed)."),
-        (&["box: &mut gearbox", "sweep: sweep", "opts: map", "dynamics_results"][..], "Integrate the 3D gearbox with #{ stiffness (STE, table, N/m, or one per mesh), steps_per_mesh, damping_ratio (modal ζ), mesh_damping_ratio | mesh_damping (N·s/m), torque (N·m or profile), probes: [#{ mesh, quantity } | #{ shaft, at, dof, kind } | #{ shaft, at, section } | #{ bearing, dof } | \"energy\"], every, reduction: modes(n) | cutoff: f_max (Hz), slices (1–50: the mesh cut into slice springs across the face, THEORY.md §D.6; default 1, the single spring), crowning (m, lead crowning of both gears, with slices), misalignment (m, assembly/lead separation across the face, with slices), law: \"secant\" (default) | \"tangent\" (dF/dδ at the operating pinion torque from an STE or STE table) | \"fdf\" (the force–deflection law of an STE table over torques, box.ste_table(pair, #{ torques, torque }), along the normal, THEORY.md §A.9; one spring per mesh, the run's torques inside the rows), friction (Coulomb μ on the drive flanks of every mesh, 0–1, warned above 0.3, or #{ mu, band (sign change at the pitch point, base pitches, default 0.01) }: forces off the line of action at the contact points, THEORY.md §A.11; default none) }; mesh probe quantities: force, elastic_force, deflection, dte, stiffness, phase, contact, slice_load (#{ slice: j } or every slice, N), load_centroid (m from the low-z face end), mesh_moment (N·m), tilt (rad)."),
+        (&["box: &mut gearbox", "sweep: sweep", "opts: map", "dynamics_results"][..], "Integrate the 3D gearbox with #{ stiffness (STE, table, N/m, or one per mesh), steps_per_mesh, damping_ratio (modal ζ), mesh_damping_ratio | mesh_damping (N·s/m), torque (N·m or profile), probes: [#{ mesh, quantity } | #{ shaft, at, dof, kind } | #{ shaft, at, section } | #{ bearing, dof } | \"energy\"], every, reduction: modes(n) | cutoff: f_max (Hz), slices (1–50: the mesh cut into slice springs across the face carrying the tooth pairs' stiffness, the gear bodies' hub twist in series with all of them, THEORY.md §D.6; default 1, the single spring), crowning (m, lead crowning of both gears, with slices), misalignment (m, assembly/lead separation across the face, with slices), law: \"secant\" (default) | \"tangent\" (dF/dδ at the operating pinion torque from an STE or STE table) | \"fdf\" (the force–deflection law of an STE table over torques, box.ste_table(pair, #{ torques, torque }), along the normal, THEORY.md §A.9; one spring per mesh, the run's torques inside the rows), friction (Coulomb μ on the drive flanks of every mesh, 0–1, warned above 0.3, or #{ mu, band (sign change at the pitch point, base pitches, default 0.01) }: forces off the line of action at the contact points, THEORY.md §A.11; default none) }; mesh probe quantities: force, elastic_force, deflection, dte, stiffness, phase, contact, slice_load (#{ slice: j } or every slice, N), load_centroid (m from the low-z face end), mesh_moment (N·m), tilt (rad)."),
     ] {
         let c = Arc::clone(ctx);
         if params.len() == 3 {
