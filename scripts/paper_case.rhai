@@ -32,6 +32,7 @@ let coupling      = param("coupling", 1e4);
 // THEORY §A.9) in both models; "tangent" here runs the 3D model at the FDF's stiffness about
 // the operating torque instead.
 let law_3d = "fdf";
+let law_3d_name = if law_3d == "fdf" { "FDF" } else { law_3d };
 // The spectrograms' response: "theta_z" (the input's torsion at the pinion, rad) or
 // "tangential" (r_b1·θz, the tangential displacement on the base circle the paper plots, m).
 let sg_of = param("spectrogram_of", "tangential");
@@ -114,7 +115,7 @@ for c in cases {
     print(`${name} (${what}):`);
     print(r1); print(r1f); print(r3); print(r3t);
     // Figs. 8 and 11: dynamic mesh force, 1D against 3D, both laws.
-    let cmp_ = cmp::laws_side_by_side([r1, r1f], [r3, r3t], ["1D secant", "1D FDF", "3D secant", `3D ${law_3d}`], 28,
+    let cmp_ = cmp::laws_side_by_side([r1, r1f], [r3, r3t], ["1D secant", "1D FDF", "3D secant", `3D ${law_3d_name}`], 28,
                                       `Dynamic mesh force, 1D and 3D, two mesh laws, ${what} (the paper's Fig. ${fig})`);
     cmp_.plot.save(`paper/fig${two(fig)}_mesh_force_${tag}.svg`);
     // The same in newtons (secant law): max and min per mesh cycle beside the static force.
@@ -157,9 +158,9 @@ for c in cases {
                   sg_peak: (sig - sig.mean()).abs().max() };
     let n = res[tag];
     numbers += [[`${name}: 1D dynamic factor, secant / FDF`, `${fmt(n.k_1d)} / ${fmt(n.k_1d_fdf)}`, "–"],
-                [`${name}: 3D dynamic factor, secant / ${law_3d}`, `${fmt(n.k_3d)} / ${fmt(n.k_3d_2)}`, "–"],
+                [`${name}: 3D dynamic factor, secant / ${law_3d_name}`, `${fmt(n.k_3d)} / ${fmt(n.k_3d_2)}`, "–"],
                 [`${name}: 1D peak at, secant / FDF`, `${fmt(n.rpm_1d)} / ${fmt(n.rpm_1d_fdf)}`, "rpm"],
-                [`${name}: 3D peak at, secant / ${law_3d}`, `${fmt(n.rpm_3d)} / ${fmt(n.rpm_3d_2)}`, "rpm"],
+                [`${name}: 3D peak at, secant / ${law_3d_name}`, `${fmt(n.rpm_3d)} / ${fmt(n.rpm_3d_2)}`, "rpm"],
                 [`${name}: dynamic torque (largest |T − mean|), input / output shaft`, `${fmt(n.t_in)} / ${fmt(n.t_out)}`, "N·m"],
                 [`${name}: static output-shaft torque`, abs(t_out.mean()), "N·m"]];
     fig += 3; k += 1;
@@ -235,12 +236,12 @@ let claims = [
    `3D/1D peak speed ${fmt(c1.rpm_3d / c1.rpm_1d)} (${fmt(c1.rpm_1d)} / ${fmt(c1.rpm_3d)} rpm)`,
    `the 3D mesh mode (${fmt(mesh_mode)} Hz) holds the shafts' lateral and torsional compliance the 1D model lacks; with near-rigid shafts the 3D mesh mode is ${fmt(stiff_mesh)} Hz against the 1D ${fmt(stiff_1d)} Hz (the same rotors); over the unknown inputs the ratio spans ${fmt(ratio_range[0])}–${fmt(ratio_range[1])}`],
   ["case 1: similar 'amplitude of variation of the exchanged mesh force'", "similar",
-   `dynamic factor 1D ${fmt(c1.k_1d)}, 3D ${fmt(c1.k_3d)} (secant)`, "agrees: both small (the rigid-shaft STE ripple is small); with rigid shafts the STE is proportional to the load, so the FDF and tangent laws give the secant's numbers"],
+   `dynamic factor 1D ${fmt(c1.k_1d)}, 3D ${fmt(c1.k_3d)} (secant)`, "agrees: both small (the rigid-shaft STE ripple is small); with rigid shafts the STE is proportional to the load, so the FDF law gives the secant's numbers"],
   ["case 2: the 1D dynamic force 'increases almost four times with respect to the mean value'", "≈ 4",
    `1D dynamic factor ${fmt(c2.k_1d)} (secant), ${fmt(c2.k_1d_fdf)} (FDF)`,
    `lower than the paper with either law; the damping ratio (unknown) moves the secant factor over ${fmt(df2_range[0])}–${fmt(df2_range[1])}, and the hub twist in series dilutes the STE ripple`],
   ["case 2: the 3D force oscillation increases 'in a limited and believable amount'", "limited",
-   `3D dynamic factor ${fmt(c2.k_3d)} (secant) against ${fmt(c1.k_3d)} in case 1; ${law_3d} ${fmt(c2.k_3d_2)}`,
+   `3D dynamic factor ${fmt(c2.k_3d)} (secant) against ${fmt(c1.k_3d)} in case 1; ${law_3d_name} ${fmt(c2.k_3d_2)}`,
    "agrees: the 3D factor stays below the 1D one in case 2"],
   ["case 1: dynamic torque overload 'less than 5 N·m'", "< 5 N·m",
    `${fmt(c1.t_in)} N·m input shaft, ${fmt(c1.t_out)} N·m output shaft (the mesh torque r_b1·F·cos β_b: up to ${fmt(c1.t_mesh)} N·m from its mean)`,
@@ -267,7 +268,7 @@ let inputs = [
   ["pinion / wheel teeth", "28 / 53", "–", "paper (Table 2)"],
   ["normal module, pressure angle, helix angle", "3.175 mm, 20°, 20°", "–", "paper (Table 2)"],
   ["face width, rack", "26 mm, ISO 53 A", "–", "paper (Table 2)"],
-  ["shaft diameter, E, density", "20 mm, 2e5 MPa, 7850 kg/m³", "–", "paper (Table 2)"],
+  ["shaft diameter, E, density", "20 mm, 200 GPa (2e5 MPa), 7850 kg/m³", "–", "paper (Table 2)"],
   ["gear to near bearing", gear_at / mm, "mm", "paper"],
   ["rotor inertia (1D I1 = I2)", i1, "kg·m²", if inertia_1d == 0.0115 { "paper (Table 2)" } else { "assumed" }],
   ["3D drive and load inertias", rotor_inertia, "kg·m²", if rotor_inertia == 0.0115 { "paper's I1 = I2, placed at the shaft ends (assumed)" } else { "assumed" }],
@@ -294,7 +295,7 @@ report("paper/report.html", plots, #{ title: "geardyn — the paper's 1D vs 3D s
        numbers: numbers,
        notes: ["The figures are numbered once, by this report; each caption names the paper's figure it reproduces.",
                "Choices the paper leaves open are in the inputs table and at the top of scripts/paper_case.rhai.",
-               `In case 1 the FDF and ${law_3d} curves lie on the secant ones: with rigid shafts the STE is proportional to the load, and all three laws are one straight force–deflection line.`],
+               `In case 1 the 1D FDF and 3D ${law_3d_name} curves lie on the secant ones: with rigid shafts the STE is proportional to the load, and all three laws are one straight force–deflection line.`],
        tables: [#{ title: "Inputs", columns: ["quantity", "value", "unit", "source"], rows: inputs },
                 #{ title: "The paper's claims", columns: ["claim", "paper", "geardyn", "reason for a difference"], rows: claims },
                 #{ title: "STE and mesh stiffness at the pinion torque", columns: ["case", "misalignment (µm)", "mean STE (µm)", "STE peak to peak (µm)", "k mean secant (N/m)", "k of the tooth pairs alone (N/m)", "k mean tangent (N/m)"], rows: ste_rows,
@@ -334,7 +335,7 @@ assert(c2.rpm_1d_fdf > c2.rpm_1d, "case 2: the FDF resonance above the secant on
 // F(δ) linear through the origin): in case 1 both laws give one run, to the table's roundoff
 // (1e-3 on the dynamic factor; measured identical to 4 digits).
 assert_close(c1.k_1d_fdf, c1.k_1d, 1e-3, "case 1: the FDF law is the secant law of a load-proportional STE");
-assert_close(c1.k_3d_2, c1.k_3d, 1e-3, `case 1: the ${law_3d} law is the secant law of a load-proportional STE`);
+assert_close(c1.k_3d_2, c1.k_3d, 1e-3, `case 1: the ${law_3d_name} law is the secant law of a load-proportional STE`);
 // The paper's direction for the torque: case 2 carries more dynamic torque than case 1.
 assert(t2 > t1, "case 2 raises the dynamic torque");
 // Step convergence, measured here: the case-1 1D run at twice the steps (the automatic step is

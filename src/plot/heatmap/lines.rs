@@ -175,12 +175,15 @@ fn place_labels(
                 (x - w, x)
             };
             let bb = (l, y - h + 2.0, r, y + 2.0);
+            // The width per character is an estimate: keep 3 px clear of other labels so two
+            // that the estimate puts edge to edge do not touch on screen.
+            let clear = (bb.0 - 3.0, bb.1 - 1.0, bb.2 + 3.0, bb.3 + 1.0);
             let inside = bb.0 >= f.left
                 && bb.2 <= f.left + f.width
                 && bb.1 >= f.top
                 && bb.3 <= f.top + f.height;
             if inside
-                && !placed.iter().any(|p| overlaps(p, &bb))
+                && !placed.iter().any(|p| overlaps(p, &clear))
                 && !circles.iter().any(|c| overlaps(c, &bb))
             {
                 placed.push(bb);

@@ -281,6 +281,11 @@ fn step_loop(
     let mut xt = vec![0.0; n];
     let mut vt = vec![0.0; n];
     let mut y = vec![0.0; n];
+    // The friction load's own solve (THEORY.md §A.11): its right-hand side and scratch.
+    let (mut fric_y, mut fric_scr) = match fric {
+        Some(_) => (vec![0.0; n], vec![0.0; space.scratch_len()]),
+        None => (Vec::new(), Vec::new()),
+    };
     let mut scratch = MultiScratch::new(nm, cap);
     let mut face = super::slices::FaceSolve::new(plan.sys, &plan.groups, space, meshes);
     let sliced = face.is_some();
@@ -344,12 +349,16 @@ fn step_loop(
                 st.e = e0 + m.gap;
             }
         }
-        // Tooth friction (§A.11): its load at the predictor x̃ joins the residual before the
-        // solve, so every branch solve below runs unchanged.
+        // Tooth friction (§A.11): its load at the predictor x̃ joins the right-hand side of the
+        // step, so every branch solve below runs unchanged. The fused step solve above has
+        // already turned the residual into y = A⁻¹r; the solve is linear, so the load's share
+        // is solved on its own and added, A⁻¹(r + f) = y + A⁻¹f.
         if let Some(fr) = fric.as_deref_mut() {
-            fr.load(meshes, &steps, &xt, &mut y);
+            fric_y.iter_mut().for_each(|z| *z = 0.0);
+            fr.load(meshes, &steps, &xt, &mut fric_y);
+            space.solve(&mut fric_y, &mut fric_scr);
+            y.iter_mut().zip(&fric_y).for_each(|(yi, zi)| *yi += zi);
         }
-        space.solve(&mut y, &mut scr);
         if let Some(f) = &face {
             f.predict(&mut steps, &xt, &vt, &y);
         } else {
