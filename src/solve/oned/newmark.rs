@@ -159,6 +159,19 @@ pub(crate) fn same_branch(
     }
 }
 
+/// Whether [`contact::branch`] keeps the branch `from` for the free deflection `s` with the
+/// dead-zone half-width `b` (m), decided without its far-edge term (THEORY.md §E.4): on the
+/// drive flank s > b, on the back flank s < −b, in the dead zone |s| ≤ b (or s NaN, as there).
+/// False for s > b from the back flank, where only the far-edge term decides.
+#[inline(always)]
+fn stays(from: i8, s: f64, b: f64) -> bool {
+    match from {
+        1 => s > b,
+        -1 => s < -b,
+        _ => !(s > b) && !(s < -b),
+    }
+}
+
 /// The predictors of a step and the excitation at its end, handed to [`Coef::finish`].
 #[derive(Clone, Copy)]
 struct Pred {
@@ -236,6 +249,38 @@ impl Coef {
         KD: Flank,
         KB: Flank,
     {
+        match self.step_try::<EXC, VAR, FRIC, false, KD, KB>(mesh, st, sums, at, kd, kb) {
+            Some(o) => o,
+            // `step_try` without `SAME` returns `Some` on every path.
+            None => unreachable!(),
+        }
+    }
+
+    /// [`Coef::step_laws`]; with `SAME` only a step that stays on its branch: `None`, with the
+    /// state and the sums untouched, for a step that would change branch (or whose free
+    /// deflection is NaN), so that a loop of such steps calls no function (see
+    /// [`same_run`]). A step that is taken gives the same result in both forms.
+    #[inline(always)]
+    pub(crate) fn step_try<
+        const EXC: bool,
+        const VAR: bool,
+        const FRIC: bool,
+        const SAME: bool,
+        KD,
+        KB,
+    >(
+        &self,
+        mesh: &Mesh,
+        st: &mut State,
+        sums: &mut Sums,
+        at: [f64; 4],
+        kd: KD,
+        kb: KB,
+    ) -> Option<Out>
+    where
+        KD: Flank,
+        KB: Flank,
+    {
         let [phase, rate, torque, force] = at;
         let (e, edot) = if EXC {
             let (e, de) = mesh.exc.eval(phase, torque);
@@ -280,7 +325,14 @@ impl Coef {
         let (s, b) = (d + g, mesh.b);
         // Whether the step stays on its branch: [`contact::branch`] gives `p.s` exactly then
         // (the far-edge term only matters for a step leaving the opposite flank).
-        let target = contact::branch(s, self.w, b, &p);
+        if SAME && !stays(p.s, s, b) {
+            return None;
+        }
+        let target = if SAME {
+            p.s
+        } else {
+            contact::branch(s, self.w, b, &p)
+        };
         if target != p.s {
             // Out of line only the root ([`contact::cross`] is cold): the state stays in
             // registers, and the tail is inlined on each path with its branch known.
@@ -292,7 +344,7 @@ impl Coef {
             let (r, f, fbar) = contact::cross(s, self.w, b, &p, target, k);
             let o =
                 self.finish::<EXC, VAR, true, FRIC>(mesh, st, sums, pr, r - d, f, target, fbar, fx);
-            return Out { loss, ..o };
+            return Some(Out { loss, ..o });
         }
         let target = p.s;
         // The active flank's stiffness, evaluated here rather than in a closure: the closures
@@ -306,7 +358,7 @@ impl Coef {
         let (u, elastic) = same_branch(d, g, self.w, b, target, || k, || k);
         let o =
             self.finish::<EXC, VAR, false, FRIC>(mesh, st, sums, pr, u, elastic, target, 0.0, fx);
-        Out { loss, ..o }
+        Some(Out { loss, ..o })
     }
 
     /// The correctors, the carried force difference, the energy terms and the new mesh state of
@@ -851,7 +903,80 @@ where
     let (mut st, mut sums, mut piece, mut acc) = (*st_io, *sums_io, *piece_io, *acc_io);
     let mut last = n1;
     let mut divergence = None;
-    for (n, row) in (n0..=n1).zip(block.iter_mut()) {
+    // Runs of steps on one branch within one clock piece go through `same_run`, which calls
+    // no function; the step it stops at is taken below in full (the same arithmetic, so
+    // the same result), and a step that fails its divergence test there is reported here.
+    let mut from = n0;
+    while !FDF && from <= n1 {
+        let (next, failed) = same_run::<EXC, VAR, FRIC, KD, KB>(
+            p,
+            kd,
+            kb,
+            &piece,
+            &mut st,
+            &mut sums,
+            &mut acc,
+            [from, n1],
+            &mut block[from - n0..],
+        );
+        if failed {
+            let t = next as f64 * dt;
+            divergence = Some(diverged(t, piece.at(t).1, st.prev.r, limit));
+            last = next - 1;
+            break;
+        }
+        if next > n1 {
+            break;
+        }
+        // The step `next`: a new clock piece or a change of branch.
+        let n = next;
+        let t = n as f64 * dt;
+        if !piece.holds(t) {
+            piece = clock.piece(t);
+        }
+        let (theta, w) = piece.at(t);
+        let cycles = zf * theta;
+        let whole = cycles as u64;
+        let phase = cycles - whole as f64;
+        let (tq, force) = if VAR {
+            let tq = torque_at(t);
+            (tq, tq * inv_rb1)
+        } else {
+            (tq_c, st.force)
+        };
+        let o = coef.step_laws::<EXC, VAR, FRIC, KD, KB>(
+            mesh,
+            &mut st,
+            &mut sums,
+            [phase, zf * w, tq, force],
+            kd,
+            kb,
+        );
+        if FRIC {
+            acc.loss += o.elastic.max(0.0) * w * o.loss;
+            acc.input += tq * w;
+        }
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        if !(o.delta.abs() <= limit) {
+            divergence = Some(diverged(t, w, o.delta, limit));
+            last = n - 1;
+            break;
+        }
+        block[n - n0] = StepRow {
+            cycle: whole as f64,
+            w,
+            phase,
+            x: st.x,
+            v: st.v,
+            delta: o.delta,
+            elastic: o.elastic,
+            total: o.total,
+            v_mesh: st.v_mesh,
+            contact: o.contact,
+        };
+        from = n + 1;
+    }
+    for (n, row) in (n0..=n1).zip(block.iter_mut()).filter(|_| FDF) {
         let t = n as f64 * dt;
         if !piece.holds(t) {
             piece = clock.piece(t);
@@ -912,4 +1037,93 @@ where
     }
     (*st_io, *sums_io, *piece_io, *acc_io) = (st, sums, piece, acc);
     (last, divergence)
+}
+
+/// The steps `from..=to` (`span`) into `rows` while each stays on its branch and within
+/// `piece`: the same steps as [`Coef::step_laws`] (THEORY.md §E.1), in a loop that calls no
+/// function, so that no call clobbers the registers holding the recursion (with the crossing
+/// and the clock's next piece in the same loop, the predictors went through the stack).
+/// Returns the first step not taken (`to + 1` when all were) and whether that step was taken
+/// and failed its divergence test (its state is then in `st`).
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn same_run<const EXC: bool, const VAR: bool, const FRIC: bool, KD, KB>(
+    p: &Prepared,
+    kd: KD,
+    kb: KB,
+    piece: &ClockPiece,
+    st_io: &mut State,
+    sums_io: &mut Sums,
+    acc_io: &mut Acc,
+    span: [usize; 2],
+    rows: &mut [StepRow],
+) -> (usize, bool)
+where
+    KD: Flank,
+    KB: Flank,
+{
+    let (mesh, coef, model, limit) = (&p.mesh, &p.coef, p.model, p.limit);
+    let [from, to] = span;
+    let dt = p.run.step;
+    let zf = mesh.teeth as f64 / (2.0 * PI);
+    let inv_rb1 = 1.0 / mesh.r_b1;
+    let torque_at = |t: f64| mesh.const_torque.unwrap_or_else(|| model.torque.torque(t));
+    let tq_c = mesh.const_torque.unwrap_or(0.0); // read only when !VAR: the constant torque
+    let (mut st, mut sums, piece, mut acc) = (*st_io, *sums_io, *piece, *acc_io);
+    let mut next = to + 1;
+    let mut failed = false;
+    for (n, row) in (from..=to).zip(rows.iter_mut()) {
+        let t = n as f64 * dt;
+        if !piece.holds(t) {
+            next = n;
+            break;
+        }
+        let (theta, w) = piece.at(t);
+        let cycles = zf * theta;
+        let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
+        let phase = cycles - whole as f64;
+        let (tq, force) = if VAR {
+            let tq = torque_at(t);
+            (tq, tq * inv_rb1)
+        } else {
+            (tq_c, st.force)
+        };
+        let Some(o) = coef.step_try::<EXC, VAR, FRIC, true, KD, KB>(
+            mesh,
+            &mut st,
+            &mut sums,
+            [phase, zf * w, tq, force],
+            kd,
+            kb,
+        ) else {
+            next = n;
+            break;
+        };
+        if FRIC {
+            // The mesh power loss N·(ω1 + ω2)·L(φ) (§A.11; the factor applied at the end), on
+            // the drive flank only (N ≤ 0 elsewhere), and the input power T·ω1.
+            acc.loss += o.elastic.max(0.0) * w * o.loss;
+            acc.input += tq * w;
+        }
+        // One comparison: false for NaN as for |δ| beyond the limit.
+        #[allow(clippy::neg_cmp_op_on_partial_ord)]
+        if !(o.delta.abs() <= limit) {
+            (next, failed) = (n, true);
+            break;
+        }
+        *row = StepRow {
+            cycle: whole as f64,
+            w,
+            phase,
+            x: st.x,
+            v: st.v,
+            delta: o.delta,
+            elastic: o.elastic,
+            total: o.total,
+            v_mesh: st.v_mesh,
+            contact: o.contact,
+        };
+    }
+    (*st_io, *sums_io, *acc_io) = (st, sums, acc);
+    (next, failed)
 }
