@@ -908,17 +908,34 @@ where
     // the same result), and a step that fails its divergence test there is reported here.
     let mut from = n0;
     while !FDF && from <= n1 {
-        let (next, failed) = same_run::<EXC, VAR, FRIC, KD, KB>(
-            p,
-            kd,
-            kb,
-            &piece,
-            &mut st,
-            &mut sums,
-            &mut acc,
-            [from, n1],
-            &mut block[from - n0..],
-        );
+        // Without a carried force difference (no impact yet, the common case) the run is
+        // compiled with q ≡ 0, which keeps its test off the recursion's dependency chain.
+        let rows = &mut block[from - n0..];
+        let (next, failed) = if st.q == 0.0 {
+            same_run::<EXC, VAR, FRIC, true, KD, KB>(
+                p,
+                kd,
+                kb,
+                &piece,
+                &mut st,
+                &mut sums,
+                &mut acc,
+                [from, n1],
+                rows,
+            )
+        } else {
+            same_run::<EXC, VAR, FRIC, false, KD, KB>(
+                p,
+                kd,
+                kb,
+                &piece,
+                &mut st,
+                &mut sums,
+                &mut acc,
+                [from, n1],
+                rows,
+            )
+        };
         if failed {
             let t = next as f64 * dt;
             divergence = Some(diverged(t, piece.at(t).1, st.prev.r, limit));
@@ -1044,10 +1061,12 @@ where
 /// function, so that no call clobbers the registers holding the recursion (with the crossing
 /// and the clock's next piece in the same loop, the predictors went through the stack).
 /// Returns the first step not taken (`to + 1` when all were) and whether that step was taken
-/// and failed its divergence test (its state is then in `st`).
+/// and failed its divergence test (its state is then in `st`). `NO_Q` when the carried force
+/// difference q is zero at the start: it then stays zero over the run (only a crossing sets
+/// it, §E.4), and the loop is compiled with q ≡ 0.
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
-fn same_run<const EXC: bool, const VAR: bool, const FRIC: bool, KD, KB>(
+fn same_run<const EXC: bool, const VAR: bool, const FRIC: bool, const NO_Q: bool, KD, KB>(
     p: &Prepared,
     kd: KD,
     kb: KB,
@@ -1070,6 +1089,10 @@ where
     let torque_at = |t: f64| mesh.const_torque.unwrap_or_else(|| model.torque.torque(t));
     let tq_c = mesh.const_torque.unwrap_or(0.0); // read only when !VAR: the constant torque
     let (mut st, mut sums, piece, mut acc) = (*st_io, *sums_io, *piece, *acc_io);
+    if NO_Q {
+        // Exactly the value it has (the caller tested it): a constant for the compiler.
+        st.q = 0.0;
+    }
     let mut next = to + 1;
     let mut failed = false;
     for (n, row) in (from..=to).zip(rows.iter_mut()) {
@@ -1082,6 +1105,12 @@ where
         let cycles = zf * theta;
         let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
         let phase = cycles - whole as f64;
+        if phase < 0.0 {
+            // Before the start angle (never in a run from θ = 0): the stiffness row's libm
+            // `floor` path, a call, is taken by the full step instead.
+            next = n;
+            break;
+        }
         let (tq, force) = if VAR {
             let tq = torque_at(t);
             (tq, tq * inv_rb1)
