@@ -164,6 +164,8 @@ pub(crate) fn same_branch(
 /// drive flank s > b, on the back flank s < −b, in the dead zone |s| ≤ b (or s NaN, as there).
 /// False for s > b from the back flank, where only the far-edge term decides.
 #[inline(always)]
+// The negated comparisons are meant: a NaN `s` stays in the dead zone, as in `contact::branch`.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
 fn stays(from: i8, s: f64, b: f64) -> bool {
     match from {
         1 => s > b,
