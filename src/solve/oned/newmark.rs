@@ -908,8 +908,10 @@ where
     // Runs of steps on one branch within one clock piece go through `same_run`, which calls
     // no function; the step it stops at is taken below in full (the same arithmetic, so
     // the same result), and a step that fails its divergence test there is reported here.
+    // The FDF law and tooth friction keep the one loop below (through `same_run` the
+    // friction run-up measured 1.19× slower: its loop is not a leaf).
     let mut from = n0;
-    while !FDF && from <= n1 {
+    while !FDF && !FRIC && from <= n1 {
         // Without a carried force difference (no impact yet, the common case) the run is
         // compiled with q ≡ 0, which keeps its test off the recursion's dependency chain.
         let rows = &mut block[from - n0..];
@@ -995,7 +997,7 @@ where
         };
         from = n + 1;
     }
-    for (n, row) in (n0..=n1).zip(block.iter_mut()).filter(|_| FDF) {
+    for (n, row) in (n0..=n1).zip(block.iter_mut()).filter(|_| FDF || FRIC) {
         let t = n as f64 * dt;
         if !piece.holds(t) {
             piece = clock.piece(t);
