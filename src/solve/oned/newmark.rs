@@ -997,64 +997,66 @@ where
         };
         from = n + 1;
     }
-    for (n, row) in (n0..=n1).zip(block.iter_mut()).filter(|_| FDF || FRIC) {
-        let t = n as f64 * dt;
-        if !piece.holds(t) {
-            piece = clock.piece(t);
-        }
-        let (theta, w) = piece.at(t);
-        let cycles = zf * theta;
-        let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
-        let phase = cycles - whole as f64;
-        let (tq, force) = if VAR {
-            let tq = torque_at(t);
-            (tq, tq * inv_rb1)
-        } else {
-            (tq_c, st.force)
-        };
-        let o = match (FDF, &mesh.fdf) {
-            (true, Some(fdf)) => {
-                let o = coef.step_fdf::<VAR>(mesh, fdf, &mut st, &mut sums, phase, tq, force);
-                if st.seg.abs() == fdf.top {
-                    acc.beyond += 1;
-                    acc.f_elastic_max = acc.f_elastic_max.max(o.elastic.abs());
-                }
-                o
+    if FDF || FRIC {
+        for (n, row) in (n0..=n1).zip(block.iter_mut()) {
+            let t = n as f64 * dt;
+            if !piece.holds(t) {
+                piece = clock.piece(t);
             }
-            _ => coef.step_laws::<EXC, VAR, FRIC, KD, KB>(
-                mesh,
-                &mut st,
-                &mut sums,
-                [phase, zf * w, tq, force],
-                kd,
-                kb,
-            ),
-        };
-        if FRIC {
-            // The mesh power loss N·(ω1 + ω2)·L(φ) (§A.11; the factor applied at the end), on
-            // the drive flank only (N ≤ 0 elsewhere), and the input power T·ω1.
-            acc.loss += o.elastic.max(0.0) * w * o.loss;
-            acc.input += tq * w;
+            let (theta, w) = piece.at(t);
+            let cycles = zf * theta;
+            let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
+            let phase = cycles - whole as f64;
+            let (tq, force) = if VAR {
+                let tq = torque_at(t);
+                (tq, tq * inv_rb1)
+            } else {
+                (tq_c, st.force)
+            };
+            let o = match (FDF, &mesh.fdf) {
+                (true, Some(fdf)) => {
+                    let o = coef.step_fdf::<VAR>(mesh, fdf, &mut st, &mut sums, phase, tq, force);
+                    if st.seg.abs() == fdf.top {
+                        acc.beyond += 1;
+                        acc.f_elastic_max = acc.f_elastic_max.max(o.elastic.abs());
+                    }
+                    o
+                }
+                _ => coef.step_laws::<EXC, VAR, FRIC, KD, KB>(
+                    mesh,
+                    &mut st,
+                    &mut sums,
+                    [phase, zf * w, tq, force],
+                    kd,
+                    kb,
+                ),
+            };
+            if FRIC {
+                // The mesh power loss N·(ω1 + ω2)·L(φ) (§A.11; the factor applied at the end), on
+                // the drive flank only (N ≤ 0 elsewhere), and the input power T·ω1.
+                acc.loss += o.elastic.max(0.0) * w * o.loss;
+                acc.input += tq * w;
+            }
+            // One comparison: false for NaN as for |δ| beyond the limit.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            if !(o.delta.abs() <= limit) {
+                divergence = Some(diverged(t, w, o.delta, limit));
+                last = n - 1;
+                break;
+            }
+            *row = StepRow {
+                cycle: whole as f64,
+                w,
+                phase,
+                x: st.x,
+                v: st.v,
+                delta: o.delta,
+                elastic: o.elastic,
+                total: o.total,
+                v_mesh: st.v_mesh,
+                contact: o.contact,
+            };
         }
-        // One comparison: false for NaN as for |δ| beyond the limit.
-        #[allow(clippy::neg_cmp_op_on_partial_ord)]
-        if !(o.delta.abs() <= limit) {
-            divergence = Some(diverged(t, w, o.delta, limit));
-            last = n - 1;
-            break;
-        }
-        *row = StepRow {
-            cycle: whole as f64,
-            w,
-            phase,
-            x: st.x,
-            v: st.v,
-            delta: o.delta,
-            elastic: o.elastic,
-            total: o.total,
-            v_mesh: st.v_mesh,
-            contact: o.contact,
-        };
     }
     (*st_io, *sums_io, *piece_io, *acc_io) = (st, sums, piece, acc);
     (last, divergence)
