@@ -33,6 +33,7 @@ pub mod limits;
 pub mod material;
 pub mod model;
 pub mod plot;
+pub mod quantity;
 #[cfg(feature = "cli")]
 pub mod repl;
 #[cfg(feature = "cli")]
