@@ -11,6 +11,7 @@ pub mod docs;
 pub mod errors;
 pub mod limits;
 pub mod prelude;
+pub mod quantity_ops;
 pub mod run_control;
 pub mod sandbox;
 pub mod stdlib;

@@ -1,0 +1,196 @@
+//! Script operators on quantities (DESIGN.md §2 "Dimensions"; the values and the rule are
+//! [`crate::quantity`]): `*`, `/`, `+`, `-`, `**` (integer powers), comparisons, `abs`, `sqrt`,
+//! `min`, `max` check dimensions, and a result without a dimension is a plain number again, so
+//! `x / mm` is a number. A plain zero adds to and compares with any quantity (`force > 0`, a sum
+//! started at 0.0).
+//!
+//! Issue 15 wires this into the session's engine once the prelude units become quantities and
+//! every binding declares its dimensions; until then [`register`] is used by its tests only.
+
+use super::args::RResult;
+use crate::quantity::{Dim, Mismatch, Quantity, UNITS};
+use rhai::{Dynamic, Engine, INT};
+
+/// A quantity as a script value: a plain number when it has no dimension.
+fn out(q: Quantity) -> Dynamic {
+    if q.dim.is_none() {
+        Dynamic::from_float(q.value)
+    } else {
+        Dynamic::from(q)
+    }
+}
+
+fn plain(x: f64) -> Quantity {
+    Quantity::new(x, Dim::NONE)
+}
+
+fn err(e: Mismatch) -> Box<rhai::EvalAltResult> {
+    e.to_string().into()
+}
+
+/// Sum or difference, a plain zero taking the other's dimension.
+fn add(a: Quantity, b: Quantity, minus: bool) -> RResult<Dynamic> {
+    let zero = |q: Quantity| q.dim.is_none() && q.value == 0.0;
+    let (a, b) = match (zero(a), zero(b)) {
+        (true, false) => (Quantity { value: 0.0, ..b }, b),
+        (false, true) => (a, Quantity { value: 0.0, ..a }),
+        _ => (a, b),
+    };
+    let r = if minus { a.try_sub(b) } else { a.try_add(b) };
+    r.map(out).map_err(err)
+}
+
+fn cmp(a: Quantity, b: Quantity) -> RResult<Option<std::cmp::Ordering>> {
+    a.compare(b).map_err(err)
+}
+
+/// The name of a table unit with exactly this value, for `to_unit`'s text.
+fn unit_name(u: Quantity) -> Option<&'static str> {
+    UNITS
+        .iter()
+        .find(|t| t.dim == u.dim && t.si == u.value)
+        .map(|t| t.name)
+}
+
+/// Register the quantity type and its operators on `engine`.
+pub fn register(engine: &mut Engine) {
+    engine.register_type_with_name::<Quantity>("quantity");
+    engine.register_fn("to_string", |q: &mut Quantity| q.to_string());
+    engine.register_fn("to_debug", |q: &mut Quantity| q.to_string());
+    engine.register_fn("-", |q: Quantity| Quantity {
+        value: -q.value,
+        ..q
+    });
+
+    macro_rules! both_ways {
+        ($op:literal, $f:expr) => {{
+            let f = $f;
+            engine.register_fn($op, move |a: Quantity, b: Quantity| f(a, b));
+            engine.register_fn($op, move |a: Quantity, b: f64| f(a, plain(b)));
+            engine.register_fn($op, move |a: f64, b: Quantity| f(plain(a), b));
+            engine.register_fn($op, move |a: Quantity, b: INT| f(a, plain(b as f64)));
+            engine.register_fn($op, move |a: INT, b: Quantity| f(plain(a as f64), b));
+        }};
+    }
+    both_ways!("*", |a: Quantity, b: Quantity| out(a * b));
+    both_ways!("/", |a: Quantity, b: Quantity| out(a / b));
+    both_ways!("+", |a, b| add(a, b, false));
+    both_ways!("-", |a, b| add(a, b, true));
+    both_ways!("==", |a, b| cmp(a, b)
+        .map(|o| o == Some(std::cmp::Ordering::Equal)));
+    both_ways!("!=", |a, b| cmp(a, b)
+        .map(|o| o != Some(std::cmp::Ordering::Equal)));
+    both_ways!("<", |a, b| cmp(a, b)
+        .map(|o| o == Some(std::cmp::Ordering::Less)));
+    both_ways!(">", |a, b| cmp(a, b)
+        .map(|o| o == Some(std::cmp::Ordering::Greater)));
+    both_ways!("<=", |a, b| cmp(a, b)
+        .map(|o| matches!(o, Some(o) if o.is_le())));
+    both_ways!(">=", |a, b| cmp(a, b)
+        .map(|o| matches!(o, Some(o) if o.is_ge())));
+    both_ways!("min", |a: Quantity, b: Quantity| {
+        cmp(a, b).map(|o| {
+            out(if o == Some(std::cmp::Ordering::Greater) {
+                b
+            } else {
+                a
+            })
+        })
+    });
+    both_ways!("max", |a: Quantity, b: Quantity| {
+        cmp(a, b).map(|o| {
+            out(if o == Some(std::cmp::Ordering::Less) {
+                b
+            } else {
+                a
+            })
+        })
+    });
+    engine.register_fn("**", |a: Quantity, n: INT| out(a.powi(n as i32)));
+    engine.register_fn("abs", |q: Quantity| Quantity {
+        value: q.value.abs(),
+        ..q
+    });
+    engine.register_fn("sqrt", |q: Quantity| q.sqrt().map(out).map_err(err));
+    engine.register_fn("to_unit", |q: Quantity, u: Quantity| -> RResult<String> {
+        if q.dim != u.dim {
+            return Err(err(Mismatch {
+                op: "convert",
+                left: q.dim,
+                right: u.dim,
+            }));
+        }
+        let v = crate::quantity::fmt_sig(q.value / u.value);
+        Ok(match unit_name(u) {
+            Some(name) => format!("{v} {name}"),
+            None => format!("{v} × {u}"),
+        })
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An engine with the operators and every table unit as a constant.
+    fn eval(src: &str) -> RResult<Dynamic> {
+        let mut engine = Engine::new();
+        register(&mut engine);
+        let mut scope = rhai::Scope::new();
+        for u in UNITS {
+            if u.name.is_ascii() {
+                scope.push_constant(u.name, out(Quantity::of(1.0, u)));
+            }
+        }
+        engine.eval_with_scope::<Dynamic>(&mut scope, src)
+    }
+
+    fn truth(src: &str) -> bool {
+        eval(src)
+            .unwrap()
+            .as_bool()
+            .unwrap_or_else(|_| panic!("{src} is not a bool"))
+    }
+
+    #[test]
+    fn the_issue_identities_hold_in_scripts() {
+        // issue 15's arithmetic identities; exact in binary floating point for these factors.
+        assert!(truth("1*m == 1000*mm"));
+        assert!(truth("1*Nm / (1*m) == 1*N"));
+        assert!(truth("abs((1500*rpm) / rev - 25*Hz) < 1e-12*Hz"));
+        assert!(truth("abs(60*rpm - 2*PI()*rad/s) < 1e-12*rpm"));
+        // `x / mm` is a plain number again.
+        let x = eval("3*mm / mm").unwrap();
+        assert!((x.as_float().unwrap() - 3.0).abs() < 1e-12);
+        assert_eq!(
+            eval("(3*mm).to_string()").unwrap().into_string().unwrap(),
+            "3 mm"
+        );
+        assert_eq!(
+            eval("to_unit(3*mm, um)").unwrap().into_string().unwrap(),
+            "3000 um"
+        );
+        // A plain zero adds to and compares with anything.
+        assert!(truth(
+            "let s = 0.0; for f in [1*N, 2*N] { s = s + f; } s == 3*N"
+        ));
+        assert!(truth("5*N > 0"));
+    }
+
+    #[test]
+    fn a_unit_slip_is_an_error_naming_both_dimensions() {
+        let e = eval("3*mm + 2*Nm").unwrap_err().to_string();
+        assert!(
+            e.contains("length (m)") && e.contains("torque (N·m)"),
+            "{e}"
+        );
+        let e = eval("1500*rpm > 25*Hz").unwrap_err().to_string();
+        assert!(e.contains("`speed / rev`"), "{e}");
+        let e = eval("3*mm > 2").unwrap_err().to_string();
+        assert!(e.contains("length (m) and a plain number"), "{e}");
+        assert!(eval("sqrt(4*mm)").is_err());
+        assert!(eval("to_unit(3*mm, N)").is_err());
+        // Powers and roots keep the dimensions: √(m²) is a length.
+        assert!(truth("sqrt((3*mm)**2) == 3*mm"));
+    }
+}
