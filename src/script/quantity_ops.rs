@@ -52,6 +52,68 @@ fn unit_name(u: Quantity) -> Option<&'static str> {
         .map(|t| t.name)
 }
 
+/// The unit an argument of dimension `dim` is usually written in, for the fix in an error
+/// ("write `3*mm`").
+fn usual_unit(dim: Dim) -> &'static str {
+    const USUAL: &[(Dim, &str)] = &[
+        (Dim::LENGTH, "mm"),
+        (Dim::MASS, "kg"),
+        (Dim::TIME, "s"),
+        (Dim::ANGLE, "deg"),
+        (Dim::SPEED, "rpm"),
+        (Dim::FREQUENCY, "Hz"),
+        (Dim::FORCE, "N"),
+        (Dim::TORQUE, "Nm"),
+        (Dim::POWER, "kW"),
+        (Dim::STIFFNESS, "N_per_m"),
+        (Dim::DAMPING, "Ns_per_m"),
+        (Dim::PRESSURE, "MPa"),
+        (Dim::INERTIA, "kg*m**2"),
+        (Dim::DENSITY, "kg/m**3"),
+        (Dim::TEMPERATURE, "K"),
+    ];
+    USUAL
+        .iter()
+        .find(|(d, _)| *d == dim)
+        .map(|(_, u)| *u)
+        .unwrap_or("")
+}
+
+/// The SI value of an argument that must have dimension `dim` (`what` names it as
+/// "gear: module"): a plain number where a dimension is expected is refused with the fix, a
+/// wrong dimension names both, a quantity where a plain number is expected names its dimension.
+pub fn measure(v: &Dynamic, what: &str, dim: Dim) -> RResult<f64> {
+    let name = match what.split_once(": ") {
+        Some((f, p)) => format!("{f}: `{p}`"),
+        None => format!("`{what}`"),
+    };
+    if let Some(q) = v.clone().try_cast::<Quantity>() {
+        if q.dim == dim {
+            return Ok(q.value);
+        }
+        if dim.is_none() {
+            return Err(format!("{name} is a plain number, got {} ({q})", q.dim.describe()).into());
+        }
+        return Err(format!(
+            "{name} expects {}, got {} ({q})",
+            dim.describe(),
+            q.dim.describe()
+        )
+        .into());
+    }
+    let x = super::args::num(v, what)?;
+    if dim.is_none() {
+        return Ok(x);
+    }
+    let shown = crate::quantity::fmt_sig(x);
+    Err(format!(
+        "{name} is a {}: write `{shown}*{}`",
+        dim.describe(),
+        usual_unit(dim)
+    )
+    .into())
+}
+
 /// Register the quantity type and its operators on `engine`.
 pub fn register(engine: &mut Engine) {
     engine.register_type_with_name::<Quantity>("quantity");
@@ -175,6 +237,44 @@ mod tests {
             "let s = 0.0; for f in [1*N, 2*N] { s = s + f; } s == 3*N"
         ));
         assert!(truth("5*N > 0"));
+    }
+
+    #[test]
+    fn arguments_take_their_dimension_or_say_the_fix() {
+        let q = |src: &str| eval(src).unwrap();
+        assert_eq!(
+            measure(&q("3*mm"), "gear: module", Dim::LENGTH).unwrap(),
+            0.003
+        );
+        let e = measure(&q("3"), "gear: module", Dim::LENGTH)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("gear: `module` is a length (m): write `3*mm`"),
+            "{e}"
+        );
+        let e = measure(&q("80*N"), "oned: torque", Dim::TORQUE)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`torque` expects torque (N·m), got force (N) (80 N)"),
+            "{e}"
+        );
+        let e = measure(&q("28*mm"), "gear: teeth", Dim::NONE)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`teeth` is a plain number, got length (m)"),
+            "{e}"
+        );
+        assert_eq!(measure(&q("28"), "gear: teeth", Dim::NONE).unwrap(), 28.0);
+        let e = measure(&q("25*Hz"), "runup: from", Dim::SPEED)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("expects rotation speed (rad/s), got frequency (Hz) (25 Hz)"),
+            "{e}"
+        );
     }
 
     #[test]
