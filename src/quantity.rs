@@ -200,6 +200,7 @@ macro_rules! unit {
 }
 
 /// The unit table: every unit a script or a `--set` value may name (docs/DESIGN.md §2).
+#[rustfmt::skip]
 pub const UNITS: &[Unit] = &[
     unit!("m", 1.0, Dim::LENGTH, "metre"),
     unit!("cm", 1e-2, Dim::LENGTH, "centimetre = 1e-2 m"),
@@ -217,12 +218,7 @@ pub const UNITS: &[Unit] = &[
     unit!("rad", 1.0, Dim::ANGLE, "radian"),
     unit!("deg", TAU / 360.0, Dim::ANGLE, "degree = pi/180 rad"),
     unit!("rev", TAU, Dim::ANGLE, "revolution = 2*pi rad"),
-    unit!(
-        "rpm",
-        TAU / 60.0,
-        Dim::SPEED,
-        "revolution per minute = 2*pi/60 rad/s"
-    ),
+    unit!("rpm", TAU / 60.0, Dim::SPEED, "revolution per minute = 2*pi/60 rad/s"),
     unit!("Hz", 1.0, Dim::FREQUENCY, "hertz = one cycle per second"),
     unit!("kHz", 1e3, Dim::FREQUENCY, "kilohertz = 1e3 Hz"),
     unit!("N", 1.0, Dim::FORCE, "newton"),
@@ -233,47 +229,17 @@ pub const UNITS: &[Unit] = &[
     unit!("J", 1.0, Dim::TORQUE, "joule = 1 N·m"),
     unit!("W", 1.0, Dim::POWER, "watt"),
     unit!("kW", 1e3, Dim::POWER, "kilowatt = 1e3 W"),
-    unit!(
-        "N_per_m",
-        1.0,
-        Dim::STIFFNESS,
-        "newton per metre (stiffness)"
-    ),
-    unit!(
-        "N_per_mm",
-        1e3,
-        Dim::STIFFNESS,
-        "newton per millimetre = 1e3 N/m"
-    ),
-    unit!(
-        "N_per_um",
-        1e6,
-        Dim::STIFFNESS,
-        "newton per micrometre = 1e6 N/m"
-    ),
-    unit!(
-        "Nm_per_rad",
-        1.0,
-        Dim::TORQUE,
-        "newton-metre per radian (torsional stiffness)"
-    ),
-    unit!(
-        "Ns_per_m",
-        1.0,
-        Dim::DAMPING,
-        "newton-second per metre (damping)"
-    ),
+    unit!("N_per_m", 1.0, Dim::STIFFNESS, "newton per metre (stiffness)"),
+    unit!("N_per_mm", 1e3, Dim::STIFFNESS, "newton per millimetre = 1e3 N/m"),
+    unit!("N_per_um", 1e6, Dim::STIFFNESS, "newton per micrometre = 1e6 N/m"),
+    unit!("Nm_per_rad", 1.0, Dim::TORQUE, "newton-metre per radian (torsional stiffness)"),
+    unit!("Ns_per_m", 1.0, Dim::DAMPING, "newton-second per metre (damping)"),
     unit!("Pa", 1.0, Dim::PRESSURE, "pascal"),
     unit!("kPa", 1e3, Dim::PRESSURE, "kilopascal = 1e3 Pa"),
     unit!("MPa", 1e6, Dim::PRESSURE, "megapascal = 1e6 Pa"),
     unit!("GPa", 1e9, Dim::PRESSURE, "gigapascal = 1e9 Pa"),
     unit!("bar", 1e5, Dim::PRESSURE, "bar = 1e5 Pa"),
-    unit!(
-        "K",
-        1.0,
-        Dim::TEMPERATURE,
-        "kelvin (a temperature difference)"
-    ),
+    unit!("K", 1.0, Dim::TEMPERATURE, "kelvin (a temperature difference)"),
 ];
 
 /// The unit named `name`, if the table has it.
