@@ -114,6 +114,76 @@ pub fn measure(v: &Dynamic, what: &str, dim: Dim) -> RResult<f64> {
     .into())
 }
 
+/// A `--set name=value` text as a script value: an integer, a number, `true`/`false`, a number
+/// times units (`80*Nmm`, `2.5e8 N/m`) as a quantity, anything else a string; a value that starts
+/// like a number but names an unknown unit is refused naming `--set`, the unit and the likely
+/// one.
+pub fn set_value(name: &str, text: &str) -> Result<Dynamic, String> {
+    let t = text.trim();
+    if let Ok(i) = t.parse::<INT>() {
+        return Ok(Dynamic::from_int(i));
+    }
+    match t {
+        "true" => return Ok(Dynamic::from_bool(true)),
+        "false" => return Ok(Dynamic::from_bool(false)),
+        _ => {}
+    }
+    let numeric = t.starts_with(|c: char| c.is_ascii_digit() || "+-.".contains(c));
+    match crate::quantity::parse(t) {
+        Ok(q) => Ok(out(q)),
+        Err(crate::quantity::ParseError::UnknownUnit(u)) if numeric => {
+            let hint = super::args::suggest(&u, UNITS.iter().map(|x| x.name))
+                .map(|s| format!(" (did you mean `{s}`?)"))
+                .unwrap_or_default();
+            Err(format!(
+                "--set {name}={text}: unknown unit `{u}`{hint}; units: {}",
+                UNITS.iter().map(|x| x.name).collect::<Vec<_>>().join(", ")
+            ))
+        }
+        Err(e) if numeric => Err(format!(
+            "--set {name}={text}: {e}; write a number times units, e.g. `100*Nm`"
+        )),
+        Err(_) => Ok(Dynamic::from(t.to_string())),
+    }
+}
+
+/// Check a `--set` value against the dimension of the script's `param(name, default)`.
+pub fn check_param(name: &str, given: &Dynamic, default: &Dynamic) -> Result<(), String> {
+    let dim = |v: &Dynamic| v.clone().try_cast::<Quantity>().map(|q| q.dim);
+    let numeric = |v: &Dynamic| v.is_int() || v.is_float() || v.is::<Quantity>();
+    if !numeric(default) || !numeric(given) {
+        return Ok(());
+    }
+    let (want, got) = (
+        dim(default).unwrap_or(Dim::NONE),
+        dim(given).unwrap_or(Dim::NONE),
+    );
+    if want == got {
+        return Ok(());
+    }
+    let default = match default.clone().try_cast::<Quantity>() {
+        Some(q) => q.to_string(),
+        None => default.to_string(),
+    };
+    let shown = given
+        .as_float()
+        .or_else(|_| given.as_int().map(|i| i as f64))
+        .map(crate::quantity::fmt_sig)
+        .unwrap_or_else(|_| given.to_string());
+    if got.is_none() {
+        return Err(format!(
+            "--set {name}={shown}: `{name}` is a {} (the script's default is {default}): write `--set {name}={shown}*{}`",
+            want.describe(),
+            usual_unit(want)
+        ));
+    }
+    Err(format!(
+        "--set {name}: `{name}` expects {} (the script's default is {default}), got {}",
+        want.describe(),
+        got.describe()
+    ))
+}
+
 /// Register the quantity type and its operators on `engine`.
 pub fn register(engine: &mut Engine) {
     engine.register_type_with_name::<Quantity>("quantity");
@@ -275,6 +345,33 @@ mod tests {
             e.contains("expects rotation speed (rad/s), got frequency (Hz) (25 Hz)"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn set_values_read_units_and_name_the_slip() {
+        let torque = set_value("torque", "80*Nmm").unwrap().cast::<Quantity>();
+        assert_eq!(torque, Quantity::new(0.08, Dim::TORQUE));
+        assert_eq!(set_value("n", "12").unwrap().as_int().unwrap(), 12);
+        assert_eq!(set_value("x", "2.5").unwrap().as_float().unwrap(), 2.5);
+        assert_eq!(
+            set_value("case", "solid").unwrap().into_string().unwrap(),
+            "solid"
+        );
+        let e = set_value("torque", "80*Nmn").unwrap_err();
+        assert!(
+            e.contains("--set torque=80*Nmn: unknown unit `Nmn` (did you mean `Nmm`?)"),
+            "{e}"
+        );
+        let default = eval("100*Nm").unwrap();
+        let e = check_param("torque", &set_value("torque", "200").unwrap(), &default).unwrap_err();
+        assert!(e.contains("`torque` is a torque (N·m) (the script's default is 100 N·m): write `--set torque=200*Nm`"), "{e}");
+        let e =
+            check_param("torque", &set_value("torque", "200 N").unwrap(), &default).unwrap_err();
+        assert!(
+            e.contains("expects torque (N·m)") && e.contains("got force (N)"),
+            "{e}"
+        );
+        assert!(check_param("torque", &set_value("torque", "0.2 kNm").unwrap(), &default).is_ok());
     }
 
     #[test]
