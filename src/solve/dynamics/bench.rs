@@ -252,6 +252,33 @@ fn probes_note() -> String {
     )
 }
 
+/// Three interleaved pairs of runs of `a` and `b` on `sweep`: the per-step stepping-time ratios
+/// b/a sorted (the middle one is the median), the last pair's per-step times (s) and the figure
+/// `pick` reads from each run of that pair.
+fn per_step_ratios(
+    sys: &System,
+    sweep: &SpeedProfile,
+    a: &DynamicsParams,
+    b: &DynamicsParams,
+    pick: impl Fn(&super::results::DynamicsResults) -> f64,
+) -> Result<([f64; 3], [f64; 4]), String> {
+    let per_step = |p: &DynamicsParams| -> Result<(f64, f64), String> {
+        let r =
+            simulate(sys, sweep, p, &crate::control::Control::none()).map_err(|e| e.to_string())?;
+        Ok((r.timings.stepping / r.run.steps.max(1) as f64, pick(&r)))
+    };
+    let mut ratios = [0.0; 3];
+    let mut last = [0.0; 4];
+    for r in &mut ratios {
+        let (ta, fa) = per_step(a)?;
+        let (tb, fb) = per_step(b)?;
+        *r = tb / ta;
+        last = [ta, tb, fa, fb];
+    }
+    ratios.sort_by(f64::total_cmp);
+    Ok((ratios, last))
+}
+
 /// Benchmark cases: the paper's 3D run-up, full and reduced, and the growth with DOF count.
 pub fn bench_cases() -> Vec<crate::bench::Case> {
     use crate::bench::Case;
@@ -322,22 +349,13 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                 let single = paper_params(sys, k, Reduction::Cutoff(20_000.0));
                 let mut sliced = single.clone();
                 sliced.meshes[0].slices = Some(super::FaceSlices::new(10));
-                let per_step = |p: &DynamicsParams| -> Result<(f64, f64), String> {
-                    let r = simulate(sys, &sweep, p, &crate::control::Control::none()).map_err(|e| e.to_string())?;
-                    Ok((r.timings.stepping / r.run.steps.max(1) as f64, r.meshes[0].dynamic_factor))
+                let (ratios, last) = match per_step_ratios(sys, &sweep, &single, &sliced, |r| r.meshes[0].dynamic_factor) {
+                    Ok(v) => v,
+                    Err(e) => return format!("error: {e}"),
                 };
-                let mut ratios = Vec::new();
-                let mut last = (0.0, 0.0, 0.0, 0.0);
-                for _ in 0..3 {
-                    let (a, da) = match per_step(&single) { Ok(v) => v, Err(e) => return format!("error: {e}") };
-                    let (b, db) = match per_step(&sliced) { Ok(v) => v, Err(e) => return format!("error: {e}") };
-                    ratios.push(b / a);
-                    last = (a, b, da, db);
-                }
-                ratios.sort_by(f64::total_cmp);
                 format!(
                     "10 slices / single spring per step: median {:.2}× (ratios {:.2}, {:.2}, {:.2}); last pair {:.2} vs {:.2} µs/step; dynamic factor {:.4} (single) vs {:.4} (10 slices)",
-                    ratios[1], ratios[0], ratios[1], ratios[2], 1e6 * last.0, 1e6 * last.1, last.2, last.3
+                    ratios[1], ratios[0], ratios[1], ratios[2], 1e6 * last[0], 1e6 * last[1], last[2], last[3]
                 )
             }),
         },
@@ -366,22 +384,13 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                 let mut fdf = secant.clone();
                 fdf.meshes[0].stiffness = None;
                 fdf.meshes[0].fdf = Some(law);
-                let per_step = |p: &DynamicsParams| -> Result<(f64, f64), String> {
-                    let r = simulate(sys, &paper_sweep(), p, &crate::control::Control::none()).map_err(|e| e.to_string())?;
-                    Ok((r.timings.stepping / r.run.steps.max(1) as f64, r.meshes[0].max_force))
+                let (ratios, last) = match per_step_ratios(sys, &paper_sweep(), &secant, &fdf, |r| r.meshes[0].max_force) {
+                    Ok(v) => v,
+                    Err(e) => return format!("error: {e}"),
                 };
-                let mut ratios = Vec::new();
-                let mut last = (0.0, 0.0, 0.0, 0.0);
-                for _ in 0..3 {
-                    let (a, fa) = match per_step(&secant) { Ok(v) => v, Err(e) => return format!("error: {e}") };
-                    let (b, fb) = match per_step(&fdf) { Ok(v) => v, Err(e) => return format!("error: {e}") };
-                    ratios.push(b / a);
-                    last = (a, b, fa, fb);
-                }
-                ratios.sort_by(f64::total_cmp);
                 format!(
                     "FDF / secant per step: median {:.2}× (ratios {:.2}, {:.2}, {:.2}); last pair {:.2} vs {:.2} µs/step; peak mesh force {:.0} N (secant) vs {:.0} N (FDF)",
-                    ratios[1], ratios[0], ratios[1], ratios[2], 1e6 * last.0, 1e6 * last.1, last.2, last.3
+                    ratios[1], ratios[0], ratios[1], ratios[2], 1e6 * last[0], 1e6 * last[1], last[2], last[3]
                 )
             }),
         },
@@ -403,22 +412,13 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                 let mut sliced = single.clone();
                 sliced.meshes[0].slices = Some(super::FaceSlices::new(10));
                 sliced.meshes[0].friction = Some(crate::solve::friction::ToothFriction::of_pair(&pair, 0.05));
-                let per_step = |p: &DynamicsParams| -> Result<(f64, f64), String> {
-                    let r = simulate(sys, &sweep, p, &crate::control::Control::none()).map_err(|e| e.to_string())?;
-                    Ok((r.timings.stepping / r.run.steps.max(1) as f64, r.mesh_power_loss))
+                let (ratios, last) = match per_step_ratios(sys, &sweep, &single, &sliced, |r| r.mesh_power_loss) {
+                    Ok(v) => v,
+                    Err(e) => return format!("error: {e}"),
                 };
-                let mut ratios = Vec::new();
-                let mut last = (0.0, 0.0, 0.0);
-                for _ in 0..3 {
-                    let (a, _) = match per_step(&single) { Ok(v) => v, Err(e) => return format!("error: {e}") };
-                    let (b, loss) = match per_step(&sliced) { Ok(v) => v, Err(e) => return format!("error: {e}") };
-                    ratios.push(b / a);
-                    last = (a, b, loss);
-                }
-                ratios.sort_by(f64::total_cmp);
                 format!(
                     "10 slices + friction / single spring per step: median {:.2}× (ratios {:.2}, {:.2}, {:.2}); last pair {:.2} vs {:.2} µs/step; mean mesh power loss {:.2} W",
-                    ratios[1], ratios[0], ratios[1], ratios[2], 1e6 * last.0, 1e6 * last.1, last.2
+                    ratios[1], ratios[0], ratios[1], ratios[2], 1e6 * last[0], 1e6 * last[1], last[3]
                 )
             }),
         },

@@ -391,12 +391,7 @@ fn a_stiff_3d_fdf_runup_equals_the_1d_fdf_runup() {
     assert_eq!(r3d.run.steps, r1d.run.steps);
     let fs = 100.0 / r1;
     let cb = cos2.sqrt();
-    let ferr = r1d
-        .mesh_force
-        .iter()
-        .zip(&r3d.probes[0].values)
-        .fold(0.0f64, |a, (x, y)| a.max((x - y * cb).abs()))
-        / fs;
+    let ferr = super::tests_oned::force_error(&r1d.mesh_force, &r3d.probes[0].values, cb, fs);
     let cmp = compare_with_oned(&r1d, &r3d, "pair").unwrap();
     let (w1, w3) = (cmp.peak_speed_1d.unwrap(), cmp.peak_speed_3d.unwrap());
     eprintln!(

@@ -162,12 +162,7 @@ fn compare_with(
     assert!((r3d.run.step - r1d.run.step).abs() < 1e-15);
     let fs = 100.0 / r1;
     let cb = cos2.sqrt();
-    let ferr = r1d
-        .mesh_force
-        .iter()
-        .zip(&r3d.probes[0].values)
-        .fold(0.0f64, |a, (x, y)| a.max((x - y * cb).abs()))
-        / fs;
+    let ferr = force_error(&r1d.mesh_force, &r3d.probes[0].values, cb, fs);
     let ds = fs / table.mean_at(100.0);
     let derr = r1d
         .dte
@@ -338,12 +333,7 @@ fn ste_excitation_equals_the_1d_model() {
     let r3d = simulate(&sys, &sweep, &params, &Control::none()).unwrap();
     assert_eq!(r3d.run.steps, r1d.run.steps);
     let fs = 100.0 / r1;
-    let ferr = r1d
-        .mesh_force
-        .iter()
-        .zip(&r3d.probes[0].values)
-        .fold(0.0f64, |a, (x, y)| a.max((x - y * cb).abs()))
-        / fs;
+    let ferr = force_error(&r1d.mesh_force, &r3d.probes[0].values, cb, fs);
     let ds = fs / k_t;
     let derr = r1d
         .dte
@@ -356,4 +346,13 @@ fn ste_excitation_equals_the_1d_model() {
     assert!(df > 1.05, "{df}");
     assert!(ferr < 1e-3, "{ferr}");
     assert!(derr < 1e-3, "{derr}");
+}
+
+/// The largest difference between the 1D mesh force and the 3D normal force times cos β_b
+/// (`cb`), over the static force `fs` (N): how the stiff 3D runs are compared with the 1D one.
+pub(super) fn force_error(f1d: &[f64], f3d: &[f64], cb: f64, fs: f64) -> f64 {
+    f1d.iter()
+        .zip(f3d)
+        .fold(0.0f64, |a, (x, y)| a.max((x - y * cb).abs()))
+        / fs
 }
