@@ -213,7 +213,6 @@ pub(crate) struct LowRank {
     /// 0: the fused step with the lane kernels; 1: the plain two-pass form ([`Space::residual`]
     /// then [`Space::solve`], serial sums); 2: the fused algebra with serial sums (test builds
     /// set 1 and 2 to cross-check the kernels and the algebra).
-    /// sums) instead of the fused one (test builds set it to cross-check the two).
     pub plain: u8,
 }
 
