@@ -124,17 +124,8 @@ fn misaligned_case(fdf: bool) -> crate::bench::Case {
         },
         target: None,
         run: Box::new(move || {
-            let params = OnedParams {
-                steps_per_mesh: Some(32.0),
-                record: Record::forces_and_dte(),
-                ..OnedParams::default()
-            };
             match misaligned_models().and_then(|(s, f)| {
-                let t0 = std::time::Instant::now();
-                let m = if fdf { f } else { s };
-                simulate(m, &sweep, &params, &Control::none())
-                    .map(|r| (r, t0.elapsed().as_secs_f64()))
-                    .map_err(|e| e.to_string())
+                timed_run(if fdf { f } else { s }, &sweep, Record::forces_and_dte())
             }) {
                 Ok((r, secs)) => format!(
                     "{} steps, {:.1} M steps/s, max force {:.1} N, dynamic factor {:.4}",
@@ -149,12 +140,36 @@ fn misaligned_case(fdf: bool) -> crate::bench::Case {
     }
 }
 
-/// [`paper_model`] with tooth friction of coefficient `mu` (1) on the paper pair's path.
-fn paper_model_with_friction(mu: f64) -> Result<OnedModel, String> {
-    let pair = crate::examples::paper_pair(0.0).map_err(|e| e.to_string())?;
-    let mut m = crate::examples::paper_oned(&pair, 100.0).map_err(|e| e.to_string())?;
-    m.friction = Some(crate::solve::friction::ToothFriction::of_pair(&pair, mu));
-    Ok(m)
+/// [`paper_model`] with tooth friction μ = 0.05 on the paper pair's path, built once per
+/// process as [`paper_model`] is, so that its case times the run only.
+fn paper_model_with_friction() -> Result<&'static OnedModel, String> {
+    static MODEL: std::sync::OnceLock<Result<OnedModel, String>> = std::sync::OnceLock::new();
+    MODEL
+        .get_or_init(|| {
+            let pair = crate::examples::paper_pair(0.0).map_err(|e| e.to_string())?;
+            let mut m = crate::examples::paper_oned(&pair, 100.0).map_err(|e| e.to_string())?;
+            m.friction = Some(crate::solve::friction::ToothFriction::of_pair(&pair, 0.05));
+            Ok(m)
+        })
+        .as_ref()
+        .map_err(|e| e.clone())
+}
+
+/// One timed run of `model` on `sweep` at 32 steps per mesh period recording `record`: the
+/// results and the run's wall time (s), for the cases' "M steps/s".
+fn timed_run(
+    model: &OnedModel,
+    sweep: &SpeedProfile,
+    record: Record,
+) -> Result<(super::OnedResults, f64), String> {
+    let params = OnedParams {
+        steps_per_mesh: Some(32.0),
+        record,
+        ..OnedParams::default()
+    };
+    let t0 = std::time::Instant::now();
+    let r = simulate(model, sweep, &params, &Control::none()).map_err(|e| e.to_string())?;
+    Ok((r, t0.elapsed().as_secs_f64()))
 }
 
 /// Benchmark cases: the paper's 1D run-up (Newmark, recording force and DTE, and recording
@@ -175,17 +190,8 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
                 "1D run-up 1000→15000 rpm in 10 s, z1 = 28, 32 steps/mesh, recording force and DTE",
             target: Some(0.15),
             run: Box::new(move || {
-                let params = OnedParams {
-                    steps_per_mesh: Some(32.0),
-                    record: Record::forces_and_dte(),
-                    ..OnedParams::default()
-                };
-                let t0 = std::time::Instant::now();
-                match paper_model().and_then(|m| {
-                    simulate(m, &sweep(), &params, &Control::none()).map_err(|e| e.to_string())
-                }) {
-                    Ok(r) => {
-                        let s = t0.elapsed().as_secs_f64();
+                match paper_model().and_then(|m| timed_run(m, &sweep(), Record::forces_and_dte())) {
+                    Ok((r, s)) => {
                         format!(
                             "{} steps, {:.1} M steps/s, {} B/sample, {:.1} MB recorded, max force {:.3} N, dynamic factor {:.4}",
                             r.run.steps,
@@ -205,19 +211,11 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             what: "the same run-up recording nothing but the summaries (compute only)",
             target: None,
             run: Box::new(move || {
-                let params = OnedParams {
-                    steps_per_mesh: Some(32.0),
-                    record: Record::none(),
-                    ..OnedParams::default()
-                };
-                let t0 = std::time::Instant::now();
-                match paper_model().and_then(|m| {
-                    simulate(m, &sweep(), &params, &Control::none()).map_err(|e| e.to_string())
-                }) {
-                    Ok(r) => format!(
+                match paper_model().and_then(|m| timed_run(m, &sweep(), Record::none())) {
+                    Ok((r, s)) => format!(
                         "{} steps, {:.1} M steps/s, max force {:.3} N",
                         r.run.steps,
-                        r.run.steps as f64 / t0.elapsed().as_secs_f64() / 1e6,
+                        r.run.steps as f64 / s / 1e6,
                         r.max_force
                     ),
                     Err(e) => format!("error: {e}"),
@@ -229,19 +227,13 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
             what: "the oned-runup-paper run-up with tooth friction μ = 0.05 (THEORY.md §A.11)",
             target: None,
             run: Box::new(move || {
-                let params = OnedParams {
-                    steps_per_mesh: Some(32.0),
-                    record: Record::forces_and_dte(),
-                    ..OnedParams::default()
-                };
-                let t0 = std::time::Instant::now();
-                match paper_model_with_friction(0.05).and_then(|m| {
-                    simulate(&m, &sweep(), &params, &Control::none()).map_err(|e| e.to_string())
-                }) {
-                    Ok(r) => format!(
+                match paper_model_with_friction()
+                    .and_then(|m| timed_run(m, &sweep(), Record::forces_and_dte()))
+                {
+                    Ok((r, s)) => format!(
                         "{} steps, {:.1} M steps/s, max force {:.3} N, mean mesh power loss {:.1} W of {:.1} W",
                         r.run.steps,
-                        r.run.steps as f64 / t0.elapsed().as_secs_f64() / 1e6,
+                        r.run.steps as f64 / s / 1e6,
                         r.max_force,
                         r.mesh_power_loss,
                         r.input_power
