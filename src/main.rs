@@ -172,7 +172,15 @@ fn real_main() -> i32 {
                     eprintln!("error: --set {k}={v}: {e}");
                     std::process::exit(2);
                 }
-                ctx.params.insert(k, script::prelude::parse_param(&v));
+                match script::prelude::parse_param(&k, &v) {
+                    Ok(value) => {
+                        ctx.params.insert(k, value);
+                    }
+                    Err(e) => {
+                        eprintln!("error: {e}");
+                        std::process::exit(2);
+                    }
+                }
             }
             match script::run_file(&Arc::new(ctx), &file) {
                 Ok(()) => 0,

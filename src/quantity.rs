@@ -270,24 +270,35 @@ pub struct Mismatch {
     pub right: Dim,
 }
 
-impl fmt::Display for Mismatch {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "cannot {} {} and {}",
-            self.op,
-            self.left.describe(),
-            self.right.describe()
-        )?;
+impl Mismatch {
+    /// The likely fix for a pair of dimensions that are often confused (": … `speed / rev` …"),
+    /// or "".
+    pub fn hint(&self) -> String {
         let pair = |a: Dim, b: Dim| {
             (self.left == a && self.right == b) || (self.left == b && self.right == a)
         };
         if pair(Dim::SPEED, Dim::FREQUENCY) {
-            write!(f, ": a rotation speed meets a frequency through the revolution, `speed / rev` is in Hz and `f * rev` in rpm")?;
+            ": a rotation speed meets a frequency through the revolution, `speed / rev` is in Hz and `f * rev` in rpm".into()
         } else if pair(Dim::ANGLE, Dim::NONE) {
-            write!(f, ": give the angle a unit, e.g. `20*deg`")?;
+            ": give the angle a unit, e.g. `20*deg`".into()
+        } else if pair(Dim::TORQUE, Dim::FORCE) {
+            ": a torque is a force times a lever arm (`F * r_b`)".into()
+        } else {
+            String::new()
         }
-        Ok(())
+    }
+}
+
+impl fmt::Display for Mismatch {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "cannot {} {} and {}{}",
+            self.op,
+            self.left.describe(),
+            self.right.describe(),
+            self.hint()
+        )
     }
 }
 
@@ -555,7 +566,9 @@ pub fn parse(text: &str) -> Result<Quantity, ParseError> {
         }
         first = false;
         let end = rest
-            .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == 'µ'))
+            .find(|c: char| {
+                !((c.is_alphanumeric() && c != '²' && c != '³') || c == '_' || c == 'µ')
+            })
             .unwrap_or(rest.len());
         let (name, after) = rest.split_at(end);
         if name.is_empty() {
@@ -564,7 +577,13 @@ pub fn parse(text: &str) -> Result<Quantity, ParseError> {
         let u = unit(name).ok_or_else(|| ParseError::UnknownUnit(name.to_string()))?;
         let mut rest2 = after.trim_start();
         let mut power = 1;
-        if let Some(r) = rest2.strip_prefix("**").or_else(|| rest2.strip_prefix('^')) {
+        if let Some(r) = rest2.strip_prefix('²') {
+            power = 2;
+            rest2 = r.trim_start();
+        } else if let Some(r) = rest2.strip_prefix('³') {
+            power = 3;
+            rest2 = r.trim_start();
+        } else if let Some(r) = rest2.strip_prefix("**").or_else(|| rest2.strip_prefix('^')) {
             let r = r.trim_start();
             let pend = r
                 .char_indices()

@@ -50,7 +50,7 @@ pub fn is_name(s: &str) -> bool {
 
 /// The names of the prelude units (`mm`, `Nm`, …), the only names a unit may use.
 fn unit_names() -> impl Iterator<Item = &'static str> {
-    crate::units::PRELUDE.iter().map(|(n, ..)| *n)
+    crate::quantity::UNITS.iter().map(|u| u.name)
 }
 
 /// True when `text` has the shape of a number-and-unit expression (`20*um`, `1e-3*m`): the

@@ -224,7 +224,7 @@ impl Session {
     pub fn names(&self) -> Vec<String> {
         let mut v = self.registered.clone();
         v.extend(self.scope.iter_raw().map(|(n, ..)| n.to_string()));
-        v.extend(crate::units::PRELUDE.iter().map(|u| u.0.to_string()));
+        v.extend(crate::quantity::UNITS.iter().map(|u| u.name.to_string()));
         v.extend(COMMAND_WORDS.iter().map(|c| format!(":{c}")));
         for f in self.functions.iter_functions() {
             if !f.name.starts_with("anon$") {

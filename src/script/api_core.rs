@@ -91,16 +91,17 @@ fn register_params(engine: &mut Engine, ctx: &Ctx) {
         engine,
         "param",
         &["name: string", "default: any", "any"],
-        "The value of `--set name=value` if given on the command line, else `default` (same unit conventions as the script).",
-        move |name: &str, default: Dynamic| -> Dynamic {
+        "The value of `--set name=value` if given on the command line, else `default`; a `--set` value must have the default's dimension (`param(\"torque\", 100*Nm)` takes `--set torque=0.2*kNm`, refuses `--set torque=200`).",
+        move |name: &str, default: Dynamic| -> RResult<Dynamic> {
             match c.params.get(name) {
                 Some(v) => {
                     if let Ok(mut read) = c.params_read.lock() {
                         read.insert(name.to_string());
                     }
-                    v.clone()
+                    super::quantity_ops::check_param(name, v, &default)?;
+                    Ok(v.clone())
                 }
-                None => default,
+                None => Ok(default),
             }
         },
     );

@@ -1,9 +1,9 @@
 //! `gear(...)` and `mesh(...)`: involute gears and external pairs (geometry only; the
 //! stiffness bindings are in `api_ste.rs`).
 
-use super::api_series::Row;
-use super::args::{engine_err, fail, num, type_of, Opts, RResult};
-use super::{def, getter, warn_call, Ctx};
+use super::args::{engine_err, fail, qnum, type_of, Opts, RResult};
+use super::quantity_ops::qv;
+use super::{def, getter, qgetters, warn_call, Ctx, QRow};
 use crate::geometry::{Gear, GearSpec, Pair, PairSpec, Rack};
 use crate::material::Material;
 use crate::series::fmt_num;
@@ -14,14 +14,14 @@ use std::sync::Arc;
 /// Options of `gear(#{ … })`.
 pub const GEAR_OPTIONS: &[&str] = &[
     "teeth",
-    "module",
-    "pressure_angle",
-    "helix_angle",
-    "face_width",
+    "module [mm]",
+    "pressure_angle [deg]",
+    "helix_angle [deg]",
+    "face_width [mm]",
     "rack",
     "shift",
-    "bore",
-    "hub_radius",
+    "bore [mm]",
+    "hub_radius [mm]",
     "material",
     "name",
 ];
@@ -34,7 +34,7 @@ pub fn material(v: &Dynamic, what: &str) -> RResult<Material> {
             type_of(v)
         ));
     };
-    let o = Opts::new(what, &m, &["name", "E", "nu", "rho"])?;
+    let o = Opts::new(what, &m, &["name", "E [GPa]", "nu", "rho [kg/m**3]"])?;
     let mat = Material {
         name: o.str("name")?.unwrap_or_else(|| "material".into()),
         e: o.req_f64("E")?,
@@ -141,7 +141,7 @@ pub fn pair_summary(p: &Pair) -> String {
 }
 
 fn pair_from(pinion: &Gear, wheel: &Gear, map: &Map) -> RResult<Pair> {
-    let o = Opts::new("mesh", map, &["center_distance", "backlash"])?;
+    let o = Opts::new("mesh", map, &["center_distance [mm]", "backlash [um]"])?;
     let spec = PairSpec {
         center_distance: o.f64("center_distance")?,
         backlash: o.f64_or("backlash", 0.0)?,
@@ -227,27 +227,25 @@ fn register_gear_properties(engine: &mut Engine) {
         },
     );
     #[rustfmt::skip]
-    let numbers: [Row<Gear, f64>; 16] = [
-        ("module", "Normal module m_n (m).", |g| g.spec.normal_module),
-        ("hub_radius", "Hub radius r_int where the body is held (m): the given one, else half the bore; 0 for a solid free blank (no hub twist).", |g| g.hub_radius().unwrap_or(0.0)),
-        ("helix_angle", "Helix angle β (rad), + right hand.", |g| g.spec.helix_angle),
-        ("face_width", "Face width b (m).", |g| g.spec.face_width),
-        ("pitch_radius", "Reference (pitch) radius r (m).", |g| g.pitch_radius),
-        ("base_radius", "Base radius r_b (m).", |g| g.base_radius),
-        ("tip_radius", "Tip radius r_a (m).", |g| g.tip_radius),
-        ("root_radius", "Root radius r_f (m).", |g| g.root_radius),
-        ("form_radius", "Form radius r_F, start of the involute (m).", |g| g.form_radius),
-        ("transverse_module", "Transverse module m_t (m).", |g| g.transverse_module),
-        ("transverse_pressure_angle", "Transverse pressure angle α_t (rad).", |g| g.transverse_pressure_angle),
-        ("base_helix_angle", "Base helix angle β_b (rad), signed.", |g| g.base_helix_angle),
-        ("base_pitch", "Transverse base pitch p_bt (m).", |g| g.base_pitch),
-        ("mass", "Blank mass: solid disk of pitch diameter less the bore (kg).", |g| g.blank_mass()),
-        ("polar_inertia", "Blank polar moment of inertia I_p (kg·m²).", |g| g.polar_inertia()),
-        ("diametral_inertia", "Blank diametral moment of inertia I_d (kg·m²).", |g| g.diametral_inertia()),
+    let numbers: [QRow<Gear>; 16] = [
+        ("module", "m", "Normal module m_n (m).", |g| g.spec.normal_module),
+        ("hub_radius", "m", "Hub radius r_int where the body is held (m): the given one, else half the bore; 0 for a solid free blank (no hub twist).", |g| g.hub_radius().unwrap_or(0.0)),
+        ("helix_angle", "rad", "Helix angle β (rad), + right hand.", |g| g.spec.helix_angle),
+        ("face_width", "m", "Face width b (m).", |g| g.spec.face_width),
+        ("pitch_radius", "m", "Reference (pitch) radius r (m).", |g| g.pitch_radius),
+        ("base_radius", "m", "Base radius r_b (m).", |g| g.base_radius),
+        ("tip_radius", "m", "Tip radius r_a (m).", |g| g.tip_radius),
+        ("root_radius", "m", "Root radius r_f (m).", |g| g.root_radius),
+        ("form_radius", "m", "Form radius r_F, start of the involute (m).", |g| g.form_radius),
+        ("transverse_module", "m", "Transverse module m_t (m).", |g| g.transverse_module),
+        ("transverse_pressure_angle", "rad", "Transverse pressure angle α_t (rad).", |g| g.transverse_pressure_angle),
+        ("base_helix_angle", "rad", "Base helix angle β_b (rad), signed.", |g| g.base_helix_angle),
+        ("base_pitch", "m", "Transverse base pitch p_bt (m).", |g| g.base_pitch),
+        ("mass", "kg", "Blank mass: solid disk of pitch diameter less the bore (kg).", |g| g.blank_mass()),
+        ("polar_inertia", "kg*m**2", "Blank polar moment of inertia I_p (kg·m²).", |g| g.polar_inertia()),
+        ("diametral_inertia", "kg*m**2", "Blank diametral moment of inertia I_d (kg·m²).", |g| g.diametral_inertia()),
     ];
-    for (name, doc, f) in numbers {
-        getter(engine, "gear", name, "number", doc, f);
-    }
+    qgetters(engine, "gear", &numbers);
 }
 
 /// The `mesh` object's properties (contact ratios, centre distance, line of action) and
@@ -270,33 +268,32 @@ fn register_mesh_properties(engine: &mut Engine) {
         |p: &mut Pair| p.wheel.clone(),
     );
     #[rustfmt::skip]
-    let numbers: [Row<Pair, f64>; 15] = [
-        ("contact_ratio", "Transverse contact ratio ε_α (–).", |p| p.contact_ratio),
-        ("overlap_ratio", "Overlap ratio ε_β (–).", |p| p.overlap_ratio),
-        ("total_contact_ratio", "Total contact ratio ε_γ = ε_α + ε_β (–).", |p| p.total_contact_ratio),
-        ("center_distance", "Centre distance a (m).", |p| p.center_distance),
-        ("working_pressure_angle", "Transverse working pressure angle α_wt (rad).", |p| p.working_pressure_angle),
-        ("base_helix_angle", "Base helix angle β_b of the pinion (rad), signed.", |p| p.base_helix_angle),
-        ("path_of_contact", "Length of the path of contact g_α (m).", |p| p.path_of_contact),
-        ("contact_start", "Start of contact A as pinion roll length ℓ1 from its tangency point T1 (m).", |p| p.contact_start),
-        ("contact_end", "End of contact E as pinion roll length ℓ1 (m).", |p| p.contact_end),
-        ("line_of_action", "Length T1T2 of the transverse line of action between tangency points (m).", |p| p.line_of_action),
-        ("base_pitch", "Transverse base pitch p_bt (m).", |p| p.base_pitch),
-        ("ratio", "Gear ratio u = z2/z1 (–).", |p| p.ratio),
-        ("backlash", "Backlash along the transverse line of action (m).", |p| p.backlash),
-        ("face_width", "Common face width (m).", |p| p.face_width),
-        ("mesh_period", "Mesh period as a pinion rotation, 2π/z1 (rad).", |p| p.mesh_period_angle()),
+    let numbers: [QRow<Pair>; 15] = [
+        ("contact_ratio", "", "Transverse contact ratio ε_α (–).", |p| p.contact_ratio),
+        ("overlap_ratio", "", "Overlap ratio ε_β (–).", |p| p.overlap_ratio),
+        ("total_contact_ratio", "", "Total contact ratio ε_γ = ε_α + ε_β (–).", |p| p.total_contact_ratio),
+        ("center_distance", "m", "Centre distance a (m).", |p| p.center_distance),
+        ("working_pressure_angle", "rad", "Transverse working pressure angle α_wt (rad).", |p| p.working_pressure_angle),
+        ("base_helix_angle", "rad", "Base helix angle β_b of the pinion (rad), signed.", |p| p.base_helix_angle),
+        ("path_of_contact", "m", "Length of the path of contact g_α (m).", |p| p.path_of_contact),
+        ("contact_start", "m", "Start of contact A as pinion roll length ℓ1 from its tangency point T1 (m).", |p| p.contact_start),
+        ("contact_end", "m", "End of contact E as pinion roll length ℓ1 (m).", |p| p.contact_end),
+        ("line_of_action", "m", "Length T1T2 of the transverse line of action between tangency points (m).", |p| p.line_of_action),
+        ("base_pitch", "m", "Transverse base pitch p_bt (m).", |p| p.base_pitch),
+        ("ratio", "", "Gear ratio u = z2/z1 (–).", |p| p.ratio),
+        ("backlash", "m", "Backlash along the transverse line of action (m).", |p| p.backlash),
+        ("face_width", "m", "Common face width (m).", |p| p.face_width),
+        ("mesh_period", "rad", "Mesh period as a pinion rotation, 2π/z1 (rad).", |p| p.mesh_period_angle()),
     ];
-    for (name, doc, f) in numbers {
-        getter(engine, "mesh", name, "number", doc, f);
-    }
+    qgetters(engine, "mesh", &numbers);
     def(
         engine,
         "mesh_frequency",
-        &["pair: &mut mesh", "speed: number", "number"],
-        "Mesh frequency f_m = z1·n/60 at pinion speed `speed` (rad/s) (Hz).",
-        |p: &mut Pair, speed: Dynamic| -> RResult<f64> {
-            Ok(p.mesh_frequency(num(&speed, "mesh_frequency: speed")?))
+        &["pair: &mut mesh", "speed: quantity (rpm)", "quantity (Hz)"],
+        "Mesh frequency f_m = z1·n/60 at pinion speed `speed` (a rotation speed, e.g. 1500*rpm), in Hz.",
+        |p: &mut Pair, speed: Dynamic| -> RResult<Dynamic> {
+            let w = qnum(&speed, "mesh_frequency: speed", "rpm")?;
+            Ok(qv(p.mesh_frequency(w), "Hz"))
         },
     );
 }

@@ -58,8 +58,8 @@ fn quoted(what: &str) -> String {
     }
 }
 
-/// A number from an integer or float value; `what` names the argument in the error.
-pub fn num(v: &Dynamic, what: &str) -> RResult<f64> {
+/// A plain number from an integer or float value; `what` names the argument in the error.
+pub(crate) fn plain_num(v: &Dynamic, what: &str) -> RResult<f64> {
     if let Ok(x) = v.as_float() {
         Ok(x)
     } else if let Ok(i) = v.as_int() {
@@ -71,6 +71,18 @@ pub fn num(v: &Dynamic, what: &str) -> RResult<f64> {
             type_of(v)
         ))
     }
+}
+
+/// A plain number (no dimension) from an integer or float value; `what` names the argument:
+/// a quantity is refused naming its dimension (teeth, ratios, damping ratios are plain).
+pub fn num(v: &Dynamic, what: &str) -> RResult<f64> {
+    super::quantity_ops::measure(v, what, crate::quantity::Dim::NONE)
+}
+
+/// The SI value of an argument declared in `unit` ("mm", "Nm", "rpm"; "" for a plain
+/// number); `what` names it ("runup: from").
+pub fn qnum(v: &Dynamic, what: &str, unit: &str) -> RResult<f64> {
+    super::quantity_ops::measure_in(v, what, unit)
 }
 
 /// An integer from an integer value or an integral float; `what` names the argument.
@@ -98,19 +110,40 @@ pub fn count(v: &Dynamic, what: &str, min: usize) -> RResult<usize> {
     Ok(i as usize)
 }
 
-/// A vector of numbers from a script array (integers accepted).
+/// A vector of plain numbers from a script array (integers accepted).
 pub fn floats(v: &Dynamic, what: &str) -> RResult<Vec<f64>> {
+    qfloats(v, what, "")
+}
+
+/// A vector of SI values from a script array of quantities declared in `unit` ("" for plain
+/// numbers).
+pub fn qfloats(v: &Dynamic, what: &str, unit: &str) -> RResult<Vec<f64>> {
     let Some(arr) = v.read_lock::<rhai::Array>() else {
+        let kind = if unit.is_empty() {
+            "numbers"
+        } else {
+            "quantities"
+        };
         return fail(format!(
-            "{} must be an array of numbers, got {}",
+            "{} must be an array of {kind}, got {}",
             quoted(what),
             type_of(v)
         ));
     };
     arr.iter()
         .enumerate()
-        .map(|(i, x)| num(x, &format!("{what}[{i}]")))
+        .map(|(i, x)| qnum(x, &format!("{what}[{i}]"), unit))
         .collect()
+}
+
+/// The name of an option-table entry: `"module [mm]"` is `module`.
+pub fn opt_name(entry: &str) -> &str {
+    entry.split_once(" [").map_or(entry, |(n, _)| n)
+}
+
+/// The unit an option-table entry declares: `"module [mm]"` is `mm`, `"teeth"` none.
+pub fn opt_unit(entry: &str) -> Option<&str> {
+    entry.split_once(" [").map(|(_, u)| u.trim_end_matches(']'))
 }
 
 /// Edit distance, for "did you mean" hints.
@@ -141,28 +174,44 @@ pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         .map(|(.., c)| c)
 }
 
-/// An options map of a script call, e.g. `gear(#{ teeth: 28, module: 3*mm })`.
+/// An options map of a script call, e.g. `gear(#{ teeth: 28, module: 3*mm })`, with its
+/// option table: each entry is a name, and a dimensioned option declares its unit once,
+/// `"module [mm]"` (the unit of the fix an error writes, and of `geardyn doc`).
 pub struct Opts<'a> {
     func: &'a str,
     map: &'a Map,
+    units: Vec<(String, String)>,
 }
 
 impl<'a> Opts<'a> {
     /// Wrap `map` for the function `func`; unknown keys are refused with the allowed list.
     pub fn new(func: &'a str, map: &'a Map, allowed: &[&str]) -> RResult<Self> {
+        let names: Vec<&str> = allowed.iter().map(|e| opt_name(e)).collect();
         for key in map.keys() {
             let key = key.as_str();
-            if !allowed.contains(&key) {
-                let hint = suggest(key, allowed.iter().copied())
+            if !names.contains(&key) {
+                let hint = suggest(key, names.iter().copied())
                     .map(|s| format!(" (did you mean `{s}`?)"))
                     .unwrap_or_default();
                 return fail(format!(
                     "{func}: unknown option `{key}`{hint}; allowed: {}",
-                    allowed.join(", ")
+                    names.join(", ")
                 ));
             }
         }
-        Ok(Opts { func, map })
+        let units = allowed
+            .iter()
+            .filter_map(|e| opt_unit(e).map(|u| (opt_name(e).to_string(), u.to_string())))
+            .collect();
+        Ok(Opts { func, map, units })
+    }
+
+    /// The unit `key` is declared in ("" for a plain number).
+    pub fn unit(&self, key: &str) -> &str {
+        self.units
+            .iter()
+            .find(|(k, _)| k == key)
+            .map_or("", |(_, u)| u.as_str())
     }
 
     /// The raw value of `key`, if given.
@@ -175,13 +224,23 @@ impl<'a> Opts<'a> {
         self.map.contains_key(key)
     }
 
-    fn what(&self, key: &str) -> String {
-        format!("{}: option {key}", self.func)
+    /// How errors name option `key`: "gear: module".
+    pub fn what(&self, key: &str) -> String {
+        format!("{}: {key}", self.func)
     }
 
-    /// `key` as a number, if given.
+    /// `key` as a number in SI (of its declared unit's dimension), if given.
     pub fn f64(&self, key: &str) -> RResult<Option<f64>> {
-        self.get(key).map(|v| num(v, &self.what(key))).transpose()
+        self.get(key)
+            .map(|v| qnum(v, &self.what(key), self.unit(key)))
+            .transpose()
+    }
+
+    /// `key` as an array of numbers in SI (of its declared unit's dimension), if given.
+    pub fn floats(&self, key: &str) -> RResult<Option<Vec<f64>>> {
+        self.get(key)
+            .map(|v| qfloats(v, &self.what(key), self.unit(key)))
+            .transpose()
     }
 
     /// `key` as a number, or `default`.

@@ -154,7 +154,8 @@ pub fn case_values(case: &Case) -> Result<Vec<(String, Dynamic)>, String> {
     case.values
         .iter()
         .map(|(name, text)| {
-            let v = super::prelude::parse_param(text);
+            let v = super::prelude::parse_param(name, text)
+                .map_err(|e| format!("case {} (line {}), `{name}`: {e}", case.index, case.line))?;
             if v.is_string() && batch::cases::starts_numeric(text) {
                 return Err(format!(
                     "case {} (line {}), `{name}`: `{text}` is not a number; write a number times units, e.g. `100*Nm`, `20*um`",

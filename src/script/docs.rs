@@ -175,10 +175,16 @@ pub fn module_entries(engine: &Engine, module: &str, text: &str) -> Vec<Entry> {
 
 /// The unit constants of the prelude as a reference table.
 pub fn units_text() -> String {
-    let mut s =
-        String::from("units (prelude constants; quantities are SI inside, multiply by these):\n");
-    for (name, value, what) in crate::units::PRELUDE {
-        s.push_str(&format!("  {name:<5} = {value:<22e} {what}\n"));
+    let mut s = String::from(
+        "units (prelude constants: each is a quantity, a value with its dimension; `3*mm` is a length,\n`x / mm` a plain number again, `to_unit(x, mm)` its text; see `geardyn doc dimensions`):\n",
+    );
+    for u in crate::quantity::UNITS {
+        s.push_str(&format!(
+            "  {:<10} {:<24} {}\n",
+            u.name,
+            u.dim.describe(),
+            u.what
+        ));
     }
     s
 }
@@ -270,7 +276,7 @@ pub fn overview(engine: &Engine, width: usize) -> String {
         s.push_str(&format!("  std/{m}: {}\n", names.join(" ")));
     }
     s.push_str("units: ");
-    let units: Vec<&str> = crate::units::PRELUDE.iter().map(|u| u.0).collect();
+    let units: Vec<&str> = crate::quantity::UNITS.iter().map(|u| u.name).collect();
     s.push_str(&units.join(" "));
     s.push('\n');
     s
@@ -314,8 +320,15 @@ pub fn render_one_with(
     if name == "units" {
         return Ok(units_text());
     }
-    if let Some(u) = crate::units::PRELUDE.iter().find(|u| u.0 == name) {
-        return Ok(format!("{} = {:e} (SI): {}\n", u.0, u.1, u.2));
+    if let Some(u) = crate::quantity::unit(name) {
+        return Ok(format!(
+            "{}: {}, {} = {} {}\n",
+            u.name,
+            u.what,
+            u.name,
+            crate::quantity::fmt_sig(u.si),
+            u.dim.si_symbol()
+        ));
     }
     if let Some(m) = name.strip_prefix("std/").filter(|m| !m.contains("::")) {
         if let Some(src) = super::stdlib::source(m) {

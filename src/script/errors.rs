@@ -159,7 +159,7 @@ pub fn leaf_message(e: &EvalAltResult) -> String {
         EvalAltResult::ErrorVariableNotFound(v, _) => {
             // Only a near miss of a unit of the same length or one longer is a likely typo
             // (`mn` for `mm`); a one-letter variable is not a misspelt unit.
-            let hint = super::args::suggest(v, crate::units::PRELUDE.iter().map(|u| u.0))
+            let hint = super::args::suggest(v, crate::quantity::UNITS.iter().map(|u| u.name))
                 .filter(|s| v.len() >= 2 && s.len() + 1 >= v.len())
                 .map(|s| format!(" (did you mean the unit `{s}`?)"))
                 .unwrap_or_default();

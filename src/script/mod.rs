@@ -246,6 +246,34 @@ pub fn getter<A: 'static, const N: usize, const X: bool, R, const F: bool, FUNC>
         .register_into_engine(engine, func);
 }
 
+/// One numeric property of a script type: name, the unit of its value ("m", "rad", "N/m";
+/// "" for a plain number), its doc line, and the getter returning the value in SI.
+pub type QRow<T> = (&'static str, &'static str, &'static str, fn(&mut T) -> f64);
+
+/// The doc type of a value in `unit`: "number" for a plain one, else "quantity (unit)".
+pub fn qtype(unit: &str) -> String {
+    if unit.is_empty() {
+        "number".into()
+    } else {
+        format!("quantity ({unit})")
+    }
+}
+
+/// Register the numeric properties `rows` of `type_name`, each returned as a quantity of its
+/// unit's dimension (a plain number when the unit is "").
+pub fn qgetters<T: Variant + Clone>(engine: &mut Engine, type_name: &str, rows: &[QRow<T>]) {
+    for &(name, unit, doc, f) in rows {
+        getter(
+            engine,
+            type_name,
+            name,
+            &qtype(unit),
+            doc,
+            move |t: &mut T| quantity_ops::qv(f(t), unit),
+        );
+    }
+}
+
 /// A script engine with the prelude (units, `--set` parameters), the standard library resolver,
 /// the interrupt poll and every geardyn function registered.
 pub fn engine(ctx: &Ctx) -> Engine {
@@ -255,6 +283,7 @@ pub fn engine(ctx: &Ctx) -> Engine {
         run_control::interrupted().then(|| Dynamic::from("interrupted by Ctrl-C"))
     });
     prelude::install(&mut engine, ctx);
+    quantity_ops::register(&mut engine);
     engine.set_module_resolver(stdlib::Resolver::new(Arc::clone(ctx)));
     api_core::register(&mut engine, ctx);
     api_series::register(&mut engine, ctx);

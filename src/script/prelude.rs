@@ -8,12 +8,9 @@ use super::Ctx;
 use rhai::{Dynamic, Engine};
 use std::sync::Arc;
 
-/// Value of a prelude unit constant (SI), if `name` is one.
-pub fn unit(name: &str) -> Option<f64> {
-    crate::units::PRELUDE
-        .iter()
-        .find(|(n, ..)| *n == name)
-        .map(|(_, v, _)| *v)
+/// A prelude unit constant as a script value (a quantity of one such unit), if `name` is one.
+pub fn unit(name: &str) -> Option<Dynamic> {
+    crate::quantity::unit(name).map(|u| Dynamic::from(crate::quantity::Quantity::of(1.0, u)))
 }
 
 /// Words Rhai reserves for future use that geardyn's contract uses as names:
@@ -39,7 +36,7 @@ pub fn install(engine: &mut Engine, ctx: &Ctx) {
             }
             return Ok(Some(v.clone()));
         }
-        Ok(unit(name).map(Dynamic::from_float))
+        Ok(unit(name))
     });
 }
 
@@ -101,49 +98,53 @@ pub fn check_set_name(name: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Parse a `--set` value: an integer, a number, `true`/`false`, an expression of numbers and
-/// units (`3000*rpm`, `20*um`), or otherwise a string.
-pub fn parse_param(text: &str) -> Dynamic {
+/// Parse the `--set name=value` text: an integer, a number, `true`/`false`, a number times
+/// units (`3000*rpm`, `20*um`, `50*(N*m)`) as a quantity, otherwise a string; a value that starts
+/// like a number but names an unknown unit is refused naming `--set`, the unit and the likely one.
+pub fn parse_param(name: &str, text: &str) -> Result<Dynamic, String> {
+    let first = super::quantity_ops::set_value(name, text);
     let t = text.trim();
-    if let Ok(i) = t.parse::<rhai::INT>() {
-        return Dynamic::from_int(i);
-    }
-    if let Ok(x) = t.parse::<f64>() {
-        return Dynamic::from_float(x);
-    }
-    match t {
-        "true" => return Dynamic::from_bool(true),
-        "false" => return Dynamic::from_bool(false),
-        _ => {}
-    }
-    if t.chars()
-        .all(|c| c.is_ascii_alphanumeric() || "+-*/.()_ eE".contains(c))
-        && t.chars().any(|c| c.is_ascii_digit())
-    {
-        let mut engine = Engine::new_raw();
-        install(&mut engine, &Arc::new(super::Context::default()));
-        if let Ok(v) = engine.eval_expression::<Dynamic>(t) {
-            if v.is_float() || v.is_int() {
-                return v;
+    match first {
+        Ok(v) => Ok(v),
+        Err(e) if crate::batch::cases::looks_like_expression(t) => {
+            let mut engine = Engine::new_raw();
+            super::quantity_ops::register(&mut engine);
+            install(&mut engine, &Arc::new(super::Context::default()));
+            match engine.eval_expression::<Dynamic>(t) {
+                Ok(v) if v.is_float() || v.is_int() || v.is::<crate::quantity::Quantity>() => Ok(v),
+                _ => Err(e),
             }
         }
+        Err(e) => Err(e),
     }
-    Dynamic::from(t.to_string())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    use crate::quantity::{Dim, Quantity};
+
+    fn q(text: &str) -> Quantity {
+        parse_param("x", text).unwrap().cast::<Quantity>()
+    }
+
     #[test]
-    fn set_values_parse_as_numbers_units_or_strings() {
-        assert_eq!(parse_param("28").as_int().unwrap(), 28);
-        assert_eq!(parse_param("2.5").as_float().unwrap(), 2.5);
-        let v = parse_param("3000*rpm").as_float().unwrap();
-        assert!((v - 3000.0 * crate::units::RPM).abs() < 1e-9);
-        // 20*um is evaluated as 20 × 1e-6 in floating point: equal to 20e-6 within one ulp.
-        assert!((parse_param("20*um").as_float().unwrap() - 20e-6).abs() < 1e-20);
-        assert_eq!(parse_param("steel").into_string().unwrap(), "steel");
-        assert!(parse_param("true").as_bool().unwrap());
+    fn set_values_parse_as_numbers_quantities_or_strings() {
+        let p = |t: &str| parse_param("x", t).unwrap();
+        assert_eq!(p("28").as_int().unwrap(), 28);
+        assert_eq!(p("2.5").as_float().unwrap(), 2.5);
+        // 60 rpm is one revolution per second, 2π rad/s; one rounding of the table factor.
+        let v = q("60*rpm");
+        assert_eq!(v.dim, Dim::SPEED);
+        assert!((v.value - std::f64::consts::TAU).abs() < 1e-15);
+        // 20*um is 20 × 1e-6 in floating point: equal to 20e-6 within one ulp.
+        assert!((q("20*um").value - 20e-6).abs() < 1e-20);
+        // The batch table's header form, with parentheses, is evaluated as a script expression.
+        assert_eq!(q("50*(N*m)"), Quantity::new(50.0, Dim::TORQUE));
+        assert_eq!(p("steel").into_string().unwrap(), "steel");
+        assert!(p("true").as_bool().unwrap());
+        let e = parse_param("torque", "80*Nmn").unwrap_err();
+        assert!(e.contains("unknown unit `Nmn`"), "{e}");
     }
 }

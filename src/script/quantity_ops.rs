@@ -4,8 +4,9 @@
 //! `x / mm` is a number. A plain zero adds to and compares with any quantity (`force > 0`, a sum
 //! started at 0.0).
 //!
-//! Issue 15 wires this into the session's engine once the prelude units become quantities and
-//! every binding declares its dimensions; until then [`register`] is used by its tests only.
+//! Bindings declare the unit of every dimensioned argument once, in their option tables
+//! (`"module [mm]"`, read by [`super::args::Opts`]) or at the call ([`measure_in`]), and return
+//! results with [`qv`]: the engine itself never sees a quantity.
 
 use super::args::RResult;
 use crate::quantity::{Dim, Mismatch, Quantity, UNITS};
@@ -79,10 +80,64 @@ fn usual_unit(dim: Dim) -> &'static str {
         .unwrap_or("")
 }
 
+/// The unit a text names ("mm", "N/m", "kg·m²", "rad/s²") as a quantity of one such unit;
+/// a plain one for "", "–", "-" and texts that are not made of table units ("dB", "cycles").
+pub fn unit_q(text: &str) -> Quantity {
+    let t = text.trim();
+    if t.is_empty() || t == "–" || t == "-" {
+        return plain(1.0);
+    }
+    crate::quantity::parse(&format!("1 {t}")).unwrap_or_else(|_| plain(1.0))
+}
+
+/// The dimension of a binding's declared unit text; the text must be made of table units
+/// (a wrong declaration is a bug of the binding, caught by the option-table test).
+pub fn unit_dim(text: &str) -> Dim {
+    match crate::quantity::parse(&format!("1 {}", text.trim())) {
+        Ok(q) => q.dim,
+        Err(e) => panic!("binding declares unit `{text}`: {e}"),
+    }
+}
+
+/// A result of the engine, `value` in SI, as a script value of the dimension of `unit`
+/// (a plain number when `unit` is "" or "–").
+pub fn qv(value: f64, unit: &str) -> Dynamic {
+    let u = unit_q(unit);
+    out(Quantity {
+        value,
+        dim: u.dim,
+        cyclic: u.cyclic,
+    })
+}
+
+/// An engine number `value` stated in `unit` (a series sample in "µm") as a script value.
+pub fn qv_in(value: f64, unit: &str) -> Dynamic {
+    let u = unit_q(unit);
+    out(Quantity {
+        value: value * u.value,
+        dim: u.dim,
+        cyclic: u.cyclic,
+    })
+}
+
+/// The SI value of an argument declared in `unit` ("mm", "Nm", "rpm"; "" for a plain number):
+/// as [`measure`], the fix written in that unit.
+pub fn measure_in(v: &Dynamic, what: &str, unit: &str) -> RResult<f64> {
+    if unit.is_empty() {
+        return measure(v, what, Dim::NONE);
+    }
+    let dim = unit_dim(unit);
+    measure_with(v, what, dim, unit)
+}
+
 /// The SI value of an argument that must have dimension `dim` (`what` names it as
 /// "gear: module"): a plain number where a dimension is expected is refused with the fix, a
 /// wrong dimension names both, a quantity where a plain number is expected names its dimension.
 pub fn measure(v: &Dynamic, what: &str, dim: Dim) -> RResult<f64> {
+    measure_with(v, what, dim, usual_unit(dim))
+}
+
+fn measure_with(v: &Dynamic, what: &str, dim: Dim, usual: &str) -> RResult<f64> {
     let name = match what.split_once(": ") {
         Some((f, p)) => format!("{f}: `{p}`"),
         None => format!("`{what}`"),
@@ -95,23 +150,24 @@ pub fn measure(v: &Dynamic, what: &str, dim: Dim) -> RResult<f64> {
             return Err(format!("{name} is a plain number, got {} ({q})", q.dim.describe()).into());
         }
         return Err(format!(
-            "{name} expects {}, got {} ({q})",
+            "{name} expects {}, got {} ({q}){}",
             dim.describe(),
-            q.dim.describe()
+            q.dim.describe(),
+            Mismatch {
+                op: "pass",
+                left: dim,
+                right: q.dim
+            }
+            .hint()
         )
         .into());
     }
-    let x = super::args::num(v, what)?;
+    let x = super::args::plain_num(v, what)?;
     if dim.is_none() {
         return Ok(x);
     }
     let shown = crate::quantity::fmt_sig(x);
-    Err(format!(
-        "{name} is a {}: write `{shown}*{}`",
-        dim.describe(),
-        usual_unit(dim)
-    )
-    .into())
+    Err(format!("{name} is a {}: write `{shown}*{usual}`", dim.describe()).into())
 }
 
 /// A `--set name=value` text as a script value: an integer, a number, `true`/`false`, a number
