@@ -102,6 +102,16 @@ impl Dim {
         }
     }
 
+    /// The SI unit a value of this dimension is stated in: the named one ("N·m", "Hz", "rad/s")
+    /// or the composition of the bases; "" for a plain number.
+    pub fn unit_text(self) -> String {
+        match NAMED.iter().find(|(d, ..)| *d == self) {
+            Some((_, _, unit)) => (*unit).to_string(),
+            None if self.is_none() => String::new(),
+            None => self.si_symbol(),
+        }
+    }
+
     /// The SI unit symbol of the dimension composed from the bases ("kg·m²/s²").
     pub fn si_symbol(self) -> String {
         let mut num = Vec::new();
@@ -234,6 +244,8 @@ pub const UNITS: &[Unit] = &[
     unit!("N_per_um", 1e6, Dim::STIFFNESS, "newton per micrometre = 1e6 N/m"),
     unit!("Nm_per_rad", 1.0, Dim::TORQUE, "newton-metre per radian (torsional stiffness)"),
     unit!("Ns_per_m", 1.0, Dim::DAMPING, "newton-second per metre (damping)"),
+    unit!("N_per_mm_um", 1e9, Dim::PRESSURE, "newton per millimetre face width and micrometre = 1e9 N/m² (ISO 6336's c′, c_γ)"),
+    unit!("mm_um_per_N", 1e-9, Dim([1, -1, 2, 0, 0]), "millimetre face width × micrometre per newton = 1e-9 m²/N (ISO 6336's q′)"),
     unit!("Pa", 1.0, Dim::PRESSURE, "pascal"),
     unit!("kPa", 1e3, Dim::PRESSURE, "kilopascal = 1e3 Pa"),
     unit!("MPa", 1e6, Dim::PRESSURE, "megapascal = 1e6 Pa"),

@@ -5,7 +5,46 @@ use super::{def, Ctx};
 use rhai::{Dynamic, Engine, NativeCallContext};
 use std::sync::Arc;
 
+/// `actual` and `expected` as SI numbers of one dimension, with their texts for the message.
+fn close_pair(a: &Dynamic, e: &Dynamic) -> RResult<(f64, f64, String, String)> {
+    use crate::quantity::{Dim, Quantity};
+    let q = |v: &Dynamic, what: &str| -> RResult<Quantity> {
+        match v.clone().try_cast::<Quantity>() {
+            Some(q) => Ok(q),
+            None => Ok(Quantity::new(num(v, what)?, Dim::NONE)),
+        }
+    };
+    let (qa, qe) = (q(a, "assert_close: actual")?, q(e, "assert_close: expected")?);
+    if qa.dim != qe.dim {
+        return fail(format!(
+            "assert_close: `actual` is {} ({qa}), `expected` {} ({qe}); compare like with like, e.g. expected `4722.1*Hz`",
+            qa.dim.describe(),
+            qe.dim.describe()
+        ));
+    }
+    let text = |x: Quantity| {
+        if x.dim.is_none() {
+            format!("{:e}", x.value)
+        } else {
+            x.to_string()
+        }
+    };
+    Ok((qa.value, qe.value, text(qa), text(qe)))
+}
+
+#[cfg(test)]
 fn assert_close_impl(actual: f64, expected: f64, rtol: f64, what: &str) -> RResult<()> {
+    let texts = (format!("{actual:e}"), format!("{expected:e}"));
+    assert_close_texts(actual, expected, rtol, what, texts)
+}
+
+fn assert_close_texts(
+    actual: f64,
+    expected: f64,
+    rtol: f64,
+    what: &str,
+    (shown_a, shown_e): (String, String),
+) -> RResult<()> {
     if rtol.is_nan() || rtol < 0.0 {
         return fail(format!("assert_close: rtol = {rtol} must be ≥ 0"));
     }
@@ -26,7 +65,7 @@ fn assert_close_impl(actual: f64, expected: f64, rtol: f64, what: &str) -> RResu
     };
     let rel = if scale > 0.0 { err / scale } else { err };
     fail(format!(
-        "assert_close failed{what}: got {actual:e}, expected {expected:e}; relative error {rel:.3e} exceeds rtol {rtol:.1e}"
+        "assert_close failed{what}: got {shown_a}, expected {shown_e}; relative error {rel:.3e} exceeds rtol {rtol:.1e}"
     ))
 }
 
@@ -42,24 +81,21 @@ fn register_checks(engine: &mut Engine) {
     def(
         engine,
         "assert_close",
-        &["actual: number", "expected: number", "rtol: number", "what: string", "()"],
-        "Fail the script unless |actual − expected| ≤ rtol·|expected| (≤ rtol when expected is 0); `what` names the checked quantity.",
+        &["actual: quantity", "expected: quantity", "rtol: number", "what: string", "()"],
+        "Fail the script unless |actual − expected| ≤ rtol·|expected| (≤ rtol when expected is 0); actual and expected have one dimension (`assert_close(f, 4722.1*Hz, 1e-3, \"f_mesh\")`); `what` names the checked quantity.",
         |a: Dynamic, e: Dynamic, r: Dynamic, what: &str| -> RResult<()> {
-            assert_close_impl(num(&a, "actual")?, num(&e, "expected")?, num(&r, "rtol")?, what)
+            let (a, e, ta, te) = close_pair(&a, &e)?;
+            assert_close_texts(a, e, num(&r, "assert_close: rtol")?, what, (ta, te))
         },
     );
     def(
         engine,
         "assert_close",
-        &["actual: number", "expected: number", "rtol: number", "()"],
-        "Fail the script unless |actual − expected| ≤ rtol·|expected| (≤ rtol when expected is 0).",
+        &["actual: quantity", "expected: quantity", "rtol: number", "()"],
+        "Fail the script unless |actual − expected| ≤ rtol·|expected| (≤ rtol when expected is 0); actual and expected have one dimension.",
         |a: Dynamic, e: Dynamic, r: Dynamic| -> RResult<()> {
-            assert_close_impl(
-                num(&a, "actual")?,
-                num(&e, "expected")?,
-                num(&r, "rtol")?,
-                "",
-            )
+            let (a, e, ta, te) = close_pair(&a, &e)?;
+            assert_close_texts(a, e, num(&r, "assert_close: rtol")?, "", (ta, te))
         },
     );
     def(
@@ -79,8 +115,13 @@ fn register_checks(engine: &mut Engine) {
         engine,
         "fmt",
         &["x: number", "string"],
-        "A number as text with 4 significant digits (plain for 0.001 ≤ |x| < 1e6, else scientific).",
-        |x: Dynamic| -> RResult<String> { Ok(crate::series::fmt_num(num(&x, "fmt: x")?)) },
+        "A number as text with 4 significant digits (plain for 0.001 ≤ |x| < 1e6, else scientific); a quantity as print shows it, 6 significant digits in the unit of its size (`136.84 mm`); `to_unit(x, mm)` for a chosen unit.",
+        |x: Dynamic| -> RResult<String> {
+            if let Some(q) = x.clone().try_cast::<crate::quantity::Quantity>() {
+                return Ok(q.to_string());
+            }
+            Ok(crate::series::fmt_num(num(&x, "fmt: x")?))
+        },
     );
 }
 

@@ -73,7 +73,7 @@ pub fn parse_csv(text: &str, file: &str, map: &Map) -> RResult<(Series, Option<S
         &[
             "column",
             "time_column",
-            "sample_rate",
+            "sample_rate [Hz]",
             "unit",
             "name",
             "scale",

@@ -85,6 +85,10 @@ pub fn to_value(v: &Dynamic, path: &str, w: &mut JsonWriter) -> RResult<Value> {
     if v.is_int() {
         return Ok(Value::from(v.as_int().unwrap_or_default()));
     }
+    if let Some(q) = v.clone().try_cast::<crate::quantity::Quantity>() {
+        // JSON holds a quantity as its SI number (docs/DESIGN.md §2: files are SI).
+        return to_value(&Dynamic::from_float(q.value), path, w);
+    }
     if v.is_float() {
         let x = num(v, "to_json")?;
         if let Some(n) = serde_json::Number::from_f64(x) {

@@ -110,7 +110,20 @@ fn make(v: &Dynamic, opts: &Map) -> RResult<Plot> {
             if arr.len() != 2 {
                 return fail(format!("plot: option `{key}` must be [min, max]"));
             }
-            let (a, b) = (num(&arr[0], key)?, num(&arr[1], key)?);
+            // A range in quantities is restated in the axis' unit (the first series'), plain
+            // numbers are in that unit already.
+            let axis = list.first().map_or(String::new(), |s| {
+                if key == "x_range" { s.x_unit.clone() } else { s.unit.clone() }
+            });
+            let u = super::quantity_ops::unit_q(&axis);
+            let end = |v: &Dynamic| -> RResult<f64> {
+                if v.is::<crate::quantity::Quantity>() {
+                    Ok(super::args::qnum(v, &format!("plot: {key}"), &u.dim.unit_text())? / u.value)
+                } else {
+                    num(v, key)
+                }
+            };
+            let (a, b) = (end(&arr[0])?, end(&arr[1])?);
             if a.partial_cmp(&b) != Some(std::cmp::Ordering::Less) {
                 return fail(format!(
                     "plot: option `{key}` = [{a}, {b}] must have min < max"

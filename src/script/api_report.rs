@@ -9,7 +9,9 @@ use super::api_order::OrderMapObj;
 use super::api_plot::{save_bytes, Plot};
 use super::api_signal::Spectro;
 use super::api_waterfall::Waterfall;
-use super::args::{count, fail, floats, num, type_of, Opts, RResult};
+use super::args::{count, fail, floats, num, qfloats, qnum, type_of, Opts, RResult};
+use super::quantity_ops::qv;
+use crate::quantity::Quantity;
 use super::{def, getter, Ctx};
 use crate::plot::heatmap::{render_lines, render_waterfall, ChartLine, LineChart, Marker};
 use crate::series::{fmt_num, Series};
@@ -66,28 +68,29 @@ pub fn campbell(map: &Map) -> RResult<Campbell> {
         "campbell",
         map,
         &[
-            "speeds",
-            "frequencies",
+            "speeds [rpm]",
+            "frequencies [Hz]",
             "labels",
             "orders",
             "crossings",
             "title",
             "width",
             "height",
-            "f_max",
+            "f_max [Hz]",
         ],
     )?;
     let Some(s) = o.get("speeds") else {
-        return fail("campbell: option `speeds` (array of shaft speeds in rad/s, ascending; [from, to] is enough for constant modes) is required");
+        return fail("campbell: option `speeds` (array of shaft speeds, ascending, e.g. [0*rpm, 15000*rpm]; [from, to] is enough for constant modes) is required");
     };
-    let w = floats(s, "campbell: speeds")?;
+    let w = qfloats(s, "campbell: speeds", "rpm")?;
     if w.len() < 2
         || w.windows(2)
             .any(|p| p[1].partial_cmp(&p[0]) != Some(std::cmp::Ordering::Greater))
         || w.iter().any(|v| !v.is_finite() || *v < 0.0)
     {
         return fail(format!(
-            "campbell: `speeds` must hold at least 2 ascending speeds ≥ 0 rad/s, got {w:?}"
+            "campbell: `speeds` must hold at least 2 ascending speeds ≥ 0 rpm, got [{}] rpm",
+            w.iter().map(|v| fmt_num(v / RPM)).collect::<Vec<_>>().join(", ")
         ));
     }
     let mut modes = Vec::new();
@@ -98,9 +101,9 @@ pub fn campbell(map: &Map) -> RResult<Campbell> {
         for (i, m) in arr.iter().enumerate() {
             let what = format!("campbell: frequencies[{i}]");
             let line = if m.is_array() {
-                floats(m, &what)?
+                qfloats(m, &what, "Hz")?
             } else {
-                vec![num(m, &what)?; w.len()]
+                vec![qnum(m, &what, "Hz")?; w.len()]
             };
             if line.len() != w.len() {
                 return fail(format!(
@@ -249,6 +252,11 @@ fn esc(s: &str) -> String {
 
 /// One row of the numbers table: (name, value text, unit).
 fn number_row(name: &str, v: &Dynamic) -> RResult<(String, String, String)> {
+    if let Some(q) = v.clone().try_cast::<Quantity>() {
+        let shown = q.to_string();
+        let (value, unit) = shown.split_once(' ').unwrap_or((&shown, ""));
+        return Ok((name.into(), value.to_string(), unit.to_string()));
+    }
     let text = |v: &Dynamic| -> RResult<String> {
         if let Ok(x) = num(v, "report: number") {
             return Ok(if v.is_int() {
@@ -298,6 +306,9 @@ fn strip_ansi(s: &str) -> String {
 
 /// The cell text of a table value: numbers with 4 significant digits, integers as they are.
 fn cell_text(v: &Dynamic) -> String {
+    if let Some(q) = v.clone().try_cast::<Quantity>() {
+        return q.to_string();
+    }
     if v.is_int() {
         return v.to_string();
     }
@@ -514,15 +525,15 @@ pub fn report_html(items: &Array, map: &Map, warnings: &[String]) -> RResult<Str
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<Campbell>("campbell");
     def(engine, "campbell", &["opts: map", "campbell"],
-        "Campbell diagram: #{ speeds ([rad/s] ascending; [from, to] for constant modes), frequencies ([Hz per mode], each a number or an array of Hz per speed), labels, orders ([multiples of shaft speed], dashed lines \"28×\"), crossings (default true: marked, with their speeds), title, width, height (px), f_max (Hz) }; x in rpm on the picture.",
+        "Campbell diagram: #{ speeds ([speeds] ascending, e.g. [0*rpm, 15000*rpm]; [from, to] for constant modes), frequencies ([one per mode], each a frequency or an array of frequencies per speed), labels, orders ([multiples of shaft speed], dashed lines \"28×\"), crossings (default true: marked, with their speeds), title, width, height (px), f_max (a frequency) }; x in rpm on the picture.",
         |m: Map| campbell(&m));
-    getter(engine, "campbell", "crossings", "array", "Crossings of every mode with every order: [#{ mode (index), order, speed (rad/s), frequency (Hz) }].", |c: &mut Campbell| -> Array {
+    getter(engine, "campbell", "crossings", "array", "Crossings of every mode with every order: [#{ mode (index), order, speed (a rotation speed), frequency }].", |c: &mut Campbell| -> Array {
         c.crossings.iter().map(|x| {
             let mut m = Map::new();
             m.insert("mode".into(), Dynamic::from_int(x.mode as INT));
             m.insert("order".into(), Dynamic::from_float(x.order));
-            m.insert("speed".into(), Dynamic::from_float(x.speed));
-            m.insert("frequency".into(), Dynamic::from_float(x.frequency));
+            m.insert("speed".into(), qv(x.speed, "rad/s"));
+            m.insert("frequency".into(), qv(x.frequency, "Hz"));
             Dynamic::from_map(m)
         }).collect()
     });

@@ -1,6 +1,8 @@
 //! The `series` script type: a named, unit-carrying signal backed by shared vectors.
 
-use super::args::{count, fail, floats, num, type_of, Opts, RResult};
+use super::args::{count, fail, floats, num, qfloats, qnum, type_of, Opts, RResult};
+use super::quantity_ops::{qv, qv_in, unit_q};
+use crate::quantity::{Dim, Quantity};
 use super::{def, getter, warn_call, Ctx};
 use crate::series::{fmt_num, linspace, Series};
 use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext, INT};
@@ -73,9 +75,9 @@ pub fn to_series(v: &Dynamic, what: &str) -> RResult<Series> {
         return Ok(s.clone());
     }
     if v.is_array() {
-        let y = floats(v, what)?;
+        let (y, unit) = samples(v, what)?;
         let x = (0..y.len()).map(|i| i as f64).collect();
-        return Series::new(what, "", "sample", "", x, y).map_err(|e| e.to_string().into());
+        return Series::new(what, &unit, "sample", "", x, y).map_err(|e| e.to_string().into());
     }
     fail(format!(
         "`{what}` must be a series or an array of numbers, got {}",
@@ -83,26 +85,83 @@ pub fn to_series(v: &Dynamic, what: &str) -> RResult<Series> {
     ))
 }
 
+/// The samples of a script array and their unit: plain numbers as they are (unit ""), or
+/// quantities of one dimension in SI (unit the SI unit of that dimension).
+fn samples(v: &Dynamic, what: &str) -> RResult<(Vec<f64>, String)> {
+    let dim = v
+        .read_lock::<Array>()
+        .and_then(|a| a.first().and_then(|x| x.clone().try_cast::<Quantity>()))
+        .map(|q| q.dim);
+    match dim {
+        None => Ok((floats(v, what)?, String::new())),
+        Some(d) => {
+            let unit = d.unit_text();
+            Ok((qfloats(v, what, &unit)?, unit))
+        }
+    }
+}
+
+/// Samples `y` in SI of unit `si`, restated in the unit `want` the user named; `want` must
+/// have the same dimension.
+fn restate(y: Vec<f64>, si: &str, want: &str, what: &str) -> RResult<Vec<f64>> {
+    let (a, b) = (unit_q(si), unit_q(want));
+    if a.dim != b.dim {
+        return fail(format!(
+            "{what}: the samples are {}, the unit \"{want}\" is {}",
+            a.dim.describe(),
+            b.dim.describe()
+        ));
+    }
+    Ok(y.into_iter().map(|v| v / b.value).collect())
+}
+
 fn build(x: &Dynamic, y: &Dynamic, opts: &Map) -> RResult<Series> {
     let o = Opts::new("series", opts, &["name", "unit", "x_name", "x_unit"])?;
-    let xs = floats(x, "series: x")?;
-    let ys = floats(y, "series: y")?;
+    let (mut xs, x_si) = samples(x, "series: x")?;
+    let (mut ys, y_si) = samples(y, "series: y")?;
     let name = o.str("name")?.unwrap_or_else(|| "y".into());
-    let unit = o.str("unit")?.unwrap_or_default();
+    let mut unit = o.str("unit")?.unwrap_or_else(|| y_si.clone());
+    if !y_si.is_empty() && unit != y_si {
+        ys = restate(ys, &y_si, &unit, "series: unit")?;
+    } else if y_si.is_empty() {
+        unit = o.str("unit")?.unwrap_or_default();
+    }
     let x_name = o.str("x_name")?.unwrap_or_else(|| "time".into());
-    let x_unit = o.str("x_unit")?.unwrap_or_else(|| {
-        if x_name == "time" {
+    let mut x_unit = o.str("x_unit")?.unwrap_or_else(|| {
+        if !x_si.is_empty() {
+            x_si.clone()
+        } else if x_name == "time" {
             "s".into()
         } else {
             String::new()
         }
     });
+    if !x_si.is_empty() && x_unit != x_si {
+        xs = restate(xs, &x_si, &x_unit, "series: x_unit")?;
+    } else if x_si.is_empty() && o.str("x_unit")?.is_none() && x_name != "time" {
+        x_unit = String::new();
+    }
     Series::new(&name, &unit, &x_name, &x_unit, xs, ys).map_err(|e| e.to_string().into())
 }
 
-/// Element-wise combination of a series with a number or a series of the same length.
+/// A series restated in SI: its samples times its unit's factor, the unit the SI one of its
+/// dimension ("µm" samples become "m"); plain and free-text units are kept as they are.
+fn in_si(a: &Series) -> (Series, Quantity) {
+    let u = unit_q(&a.unit);
+    if u.dim.is_none() || u.value == 1.0 {
+        return (a.clone(), u);
+    }
+    let s = a.map_y(&a.name, &u.dim.unit_text(), |v| v * u.value);
+    (s, Quantity { value: 1.0, ..u })
+}
+
+/// Element-wise combination of a series with a number, a quantity or a series of the same
+/// length; the dimensions follow the quantity rules (DESIGN.md §2): a sum needs equal
+/// dimensions, a product's unit is the SI unit of the product's dimension.
 fn combine(a: &Series, b: &Dynamic, op: &str, f: fn(f64, f64) -> f64) -> RResult<Series> {
-    if let Some(bs) = b.read_lock::<Series>() {
+    let additive = op == "add" || op == "subtract";
+    let (a, ua) = in_si(a);
+    let (bv, ub): (Result<Series, f64>, Quantity) = if let Some(bs) = b.read_lock::<Series>() {
         if bs.len() != a.len() {
             return fail(format!(
                 "cannot {op} series `{}` ({} samples) and `{}` ({} samples): lengths differ",
@@ -112,37 +171,43 @@ fn combine(a: &Series, b: &Dynamic, op: &str, f: fn(f64, f64) -> f64) -> RResult
                 bs.len()
             ));
         }
-        let y =
-            a.y.iter()
-                .zip(bs.y.iter())
-                .map(|(p, q)| f(*p, *q))
-                .collect();
-        let unit = if op == "add" || op == "subtract" {
-            a.unit.clone()
-        } else {
-            String::new()
-        };
-        return Ok(Series {
-            unit,
-            y: Arc::new(y),
-            ..a.clone()
-        });
-    }
-    let k = num(b, "operand")?;
-    let unit = if op == "add" || op == "subtract" {
-        a.unit.clone()
+        let (bs, ub) = in_si(&bs);
+        (Ok(bs), ub)
+    } else if let Some(q) = b.clone().try_cast::<Quantity>() {
+        (Err(q.value), Quantity { value: 1.0, ..q })
     } else {
-        String::new()
+        (Err(num(b, "operand")?), Quantity::new(1.0, Dim::NONE))
     };
-    let unit = if unit.is_empty() && (op == "multiply" || op == "divide") {
+    let zero = matches!(bv, Err(0.0)) && ub.dim.is_none();
+    let unit = if additive {
+        if ua.dim != ub.dim && !zero {
+            return Err(crate::quantity::Mismatch {
+                op: if op == "add" { "add" } else { "subtract" },
+                left: ua.dim,
+                right: ub.dim,
+            }
+            .to_string()
+            .into());
+        }
+        a.unit.clone()
+    } else if ub.dim.is_none() {
         a.unit.clone()
     } else {
-        unit
+        let d = if op == "multiply" {
+            ua.dim * ub.dim
+        } else {
+            ua.dim / ub.dim
+        };
+        d.unit_text()
+    };
+    let y = match bv {
+        Ok(bs) => a.y.iter().zip(bs.y.iter()).map(|(p, q)| f(*p, *q)).collect(),
+        Err(k) => a.y.iter().map(|p| f(*p, k)).collect(),
     };
     Ok(Series {
         unit,
-        y: Arc::new(a.y.iter().map(|p| f(*p, k)).collect()),
-        ..a.clone()
+        y: Arc::new(y),
+        ..a
     })
 }
 
@@ -178,18 +243,15 @@ fn register_constructors(engine: &mut Engine) {
         engine,
         "linspace",
         &["a: number", "b: number", "n: int", "array"],
-        "An array of n equally spaced numbers from a to b inclusive.",
+        "An array of n equally spaced values from a to b inclusive (numbers, or quantities of a's dimension: linspace(1000*rpm, 15000*rpm, 8)).",
         |a: Dynamic, b: Dynamic, n: Dynamic| -> RResult<Array> {
             let n = count(&n, "linspace: n", 1)?;
             if n > super::limits::MAX_ARRAY {
                 return fail(format!("linspace: n = {n} exceeds the largest script array, {} elements; use fewer points (a series is not limited this way)", super::limits::MAX_ARRAY));
             }
-            Ok(
-                linspace(num(&a, "linspace: a")?, num(&b, "linspace: b")?, n)
-                    .into_iter()
-                    .map(Dynamic::from_float)
-                    .collect(),
-            )
+            let unit = a.clone().try_cast::<Quantity>().map(|q| q.dim.unit_text()).unwrap_or_default();
+            let (a, b) = (qnum(&a, "linspace: a", &unit)?, qnum(&b, "linspace: b", &unit)?);
+            Ok(linspace(a, b, n).into_iter().map(|v| qv(v, &unit)).collect())
         },
     );
 }
@@ -246,27 +308,28 @@ fn register_statistics(engine: &mut Engine, ctx: &Ctx) {
         |s: &mut Series| s.len() as INT,
     );
     #[rustfmt::skip]
-    let stats: [Row<Series, f64>; 7] = [
-        ("max", "Largest finite sample (unit of the series); NaN and ±inf samples are skipped, with a warning.", |s| s.max()),
-        ("min", "Smallest finite sample (unit of the series).", |s| s.min()),
-        ("mean", "Mean of the finite samples (unit of the series).", |s| s.mean()),
-        ("rms", "Root mean square of the finite samples (unit of the series).", |s| s.rms()),
-        ("ptp", "Peak to peak of the finite samples, max − min (unit of the series).", |s| s.ptp()),
-        ("x_at_max", "Abscissa of the largest finite sample (unit of x), e.g. the speed of a resonance peak.", |s| s.x_at_max()),
-        ("x_at_min", "Abscissa of the smallest finite sample (unit of x).", |s| s.x_at_min()),
+    let stats: [(&str, bool, &str, fn(&mut Series) -> f64); 7] = [
+        ("max", false, "Largest finite sample (unit of the series); NaN and ±inf samples are skipped, with a warning.", |s| s.max()),
+        ("min", false, "Smallest finite sample (unit of the series).", |s| s.min()),
+        ("mean", false, "Mean of the finite samples (unit of the series).", |s| s.mean()),
+        ("rms", false, "Root mean square of the finite samples (unit of the series).", |s| s.rms()),
+        ("ptp", false, "Peak to peak of the finite samples, max − min (unit of the series).", |s| s.ptp()),
+        ("x_at_max", true, "Abscissa of the largest finite sample (unit of x), e.g. the speed of a resonance peak.", |s| s.x_at_max()),
+        ("x_at_min", true, "Abscissa of the smallest finite sample (unit of x).", |s| s.x_at_min()),
     ];
-    for (name, doc, f) in stats {
+    for (name, of_x, doc, f) in stats {
         let c = Arc::clone(ctx);
         def(
             engine,
             name,
-            &["s: &mut series", "number"],
+            &["s: &mut series", "quantity"],
             doc,
             move |nc: NativeCallContext, s: &mut Series| {
                 if let Some(w) = non_finite_note(s) {
                     warn_call(&c, &nc, &w);
                 }
-                f(s)
+                let unit = if of_x { s.x_unit.clone() } else { s.unit.clone() };
+                qv_in(f(s), &unit)
             },
         );
     }
@@ -284,10 +347,13 @@ fn register_transforms(engine: &mut Engine) {
     def(
         engine,
         "slice_x",
-        &["s: &mut series", "a: number", "b: number", "series"],
-        "The samples with abscissa in [a, b] (unit of x), e.g. one speed band of an envelope.",
+        &["s: &mut series", "a: quantity", "b: quantity", "series"],
+        "The samples with abscissa in [a, b] (of the dimension of x), e.g. one speed band of an envelope: s.slice_x(3000*rpm, 5000*rpm).",
         |s: &mut Series, a: Dynamic, b: Dynamic| -> RResult<Series> {
-            Ok(s.slice_x(num(&a, "slice_x: a")?, num(&b, "slice_x: b")?))
+            let u = unit_q(&s.x_unit);
+            let unit = u.dim.unit_text();
+            let (a, b) = (qnum(&a, "slice_x: a", &unit)?, qnum(&b, "slice_x: b", &unit)?);
+            Ok(s.slice_x(a / u.value, b / u.value))
         },
     );
     def(
@@ -301,31 +367,35 @@ fn register_transforms(engine: &mut Engine) {
         engine,
         "to_array",
         &["s: &mut series", "array"],
-        "The samples as a script array (slow for millions of samples).",
-        |s: &mut Series| -> Array { s.y.iter().map(|v| Dynamic::from_float(*v)).collect() },
+        "The samples as a script array of quantities of the series' unit (slow for millions of samples).",
+        |s: &mut Series| -> Array { s.y.iter().map(|v| qv_in(*v, &s.unit)).collect() },
     );
     def(
         engine,
         "rename",
         &["s: &mut series", "name: string", "unit: string", "series"],
-        "A copy with another name and unit (samples shared).",
+        "A copy with another name and unit (samples shared; the unit text states the samples' dimension, e.g. \"N\", \"µm\", \"rpm\").",
         |s: &mut Series, name: &str, unit: &str| Series {
             name: name.into(),
             unit: unit.into(),
             ..s.clone()
         },
     );
-    def(engine, "map", &["s: &mut series", "f: fn(number) -> number", "series"],
-        "A series of f(y) for every sample y (runs the script function per sample: slow on long series).",
+    def(engine, "map", &["s: &mut series", "f: fn(quantity) -> quantity", "series"],
+        "A series of f(y) for every sample y, y a quantity of the series' unit (runs the script function per sample: slow on long series).",
         |nc: NativeCallContext, s: &mut Series, f: FnPtr| -> RResult<Series> {
             let mut y = Vec::with_capacity(s.len());
+            let mut unit: Option<String> = None;
             for v in s.y.iter() {
-                let r: Dynamic = f.call_within_context(&nc, (Dynamic::from_float(*v),))?;
-                y.push(num(&r, "map: result")?);
+                let r: Dynamic = f.call_within_context(&nc, (qv_in(*v, &s.unit),))?;
+                let u = unit.get_or_insert_with(|| {
+                    r.clone().try_cast::<Quantity>().map(|q| q.dim.unit_text()).unwrap_or_default()
+                });
+                y.push(qnum(&r, "map: result", u)?);
             }
-            Ok(Series { y: Arc::new(y), ..s.clone() })
+            Ok(Series { y: Arc::new(y), unit: unit.unwrap_or_default(), ..s.clone() })
         });
-    engine.register_indexer_get(|s: &mut Series, i: INT| -> RResult<f64> {
+    engine.register_indexer_get(|s: &mut Series, i: INT| -> RResult<Dynamic> {
         let n = s.len() as INT;
         let j = if i < 0 { n + i } else { i };
         if j < 0 || j >= n {
@@ -335,7 +405,7 @@ fn register_transforms(engine: &mut Engine) {
                 n - 1
             ));
         }
-        Ok(s.y[j as usize])
+        Ok(qv_in(s.y[j as usize], &s.unit))
     });
 }
 
@@ -353,6 +423,9 @@ fn register_operators(engine: &mut Engine) {
     }
     engine.register_fn("*", |k: f64, a: Series| {
         combine(&a, &Dynamic::from_float(k), "multiply", |p, q| p * q)
+    });
+    engine.register_fn("*", |k: Quantity, a: Series| {
+        combine(&a, &Dynamic::from(k), "multiply", |p, q| p * q)
     });
     engine.register_fn("*", |k: INT, a: Series| {
         combine(&a, &Dynamic::from_int(k), "multiply", |p, q| p * q)

@@ -2,8 +2,9 @@
 //! and `pair.iso6336()`; the `ste_table` bindings are in `api_ste_table.rs`.
 
 use super::api_series::Row;
-use super::args::{count, engine_err, fail, floats, type_of, Opts, RResult};
-use super::{def, getter, warn_call, Ctx};
+use super::quantity_ops::{qv, qv_in};
+use super::args::{count, engine_err, fail, type_of, Opts, RResult};
+use super::{def, getter, qgetters, warn_call, Ctx, QRow};
 use crate::geometry::Pair;
 use crate::series::{fmt_num, Series};
 use crate::stiffness::{
@@ -33,18 +34,18 @@ pub struct Ste {
 pub use super::api_ste_table::SteTab;
 
 const STE_OPTIONS: &[&str] = &[
-    "torque",
+    "torque [Nm]",
     "positions",
     "slices",
-    "misalignment",
+    "misalignment [um]",
     "convention",
     "tip_relief",
-    "crowning",
-    "helix_slope",
+    "crowning [um]",
+    "helix_slope [um]",
     "pinion",
     "wheel",
     "label",
-    "torques",
+    "torques [Nm]",
 ];
 
 fn relief(v: &Dynamic, what: &str) -> RResult<TipRelief> {
@@ -54,12 +55,12 @@ fn relief(v: &Dynamic, what: &str) -> RResult<TipRelief> {
     let o = Opts::new(
         what,
         &m,
-        &["amount", "start_diameter", "start_roll_angle", "shape"],
+        &["amount [um]", "start_diameter [mm]", "start_roll_angle [deg]", "shape"],
     )?;
     let start = match (o.f64("start_diameter")?, o.f64("start_roll_angle")?) {
         (Some(d), None) => ReliefStart::Diameter(d),
         (None, Some(a)) => ReliefStart::RollAngle(a),
-        _ => return fail(format!("{what}: tip_relief needs exactly one of `start_diameter` (m) or `start_roll_angle` (rad)")),
+        _ => return fail(format!("{what}: tip_relief needs exactly one of `start_diameter` (a length, e.g. 58*mm) or `start_roll_angle` (an angle, e.g. 20*deg)")),
     };
     let shape = match o.str("shape")?.as_deref() {
         None | Some("linear") => ReliefShape::Linear,
@@ -128,15 +129,12 @@ pub(super) fn ste_options(map: &Map) -> RResult<(SteOptions, Option<String>, Opt
                 ));
             };
             let what = format!("ste: {key}");
-            let g = Opts::new(&what, &m, &["tip_relief", "crowning", "helix_slope"])?;
+            let g = Opts::new(&what, &m, &["tip_relief", "crowning [um]", "helix_slope [um]"])?;
             *slot = flank(&g, &what, *slot)?;
         }
     }
     opts.modifications = mods;
-    let torques = o
-        .get("torques")
-        .map(|t| floats(t, "ste_table: torques"))
-        .transpose()?;
+    let torques = o.floats("torques")?;
     Ok((opts, o.str("label")?, torques))
 }
 
@@ -294,19 +292,19 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
 fn register_ste(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "ste", &["pair: &mut mesh", "opts: map", "ste"],
-        "Loaded tooth contact: STE and mesh stiffness over one mesh period. #{ torque (N·m, required), positions (default 64), slices (default 50 helical, 1 spur), misalignment (m, normal separation across the face), tip_relief: #{ amount (m), start_diameter (m) | start_roll_angle (rad), shape \"linear\"|\"parabolic\" }, crowning (m), helix_slope (m) — both gears, or per gear in pinion: #{…} / wheel: #{…}; convention \"exact\"|\"ross\", label }.",
+        "Loaded tooth contact: STE and mesh stiffness over one mesh period. #{ torque (a torque, e.g. 100*Nm; required), positions (default 64), slices (default 50 helical, 1 spur), misalignment (a length, normal separation across the face, e.g. 20*um), tip_relief: #{ amount (length), start_diameter (length) | start_roll_angle (angle), shape \"linear\"|\"parabolic\" }, crowning (length), helix_slope (length) — both gears, or per gear in pinion: #{…} / wheel: #{…}; convention \"exact\"|\"ross\", label }.",
         move |nc: NativeCallContext, p: &mut Pair, map: Map| compute(&nc, &c, p, &map));
 }
 
 /// `pair.iso6336()` and `pair.iso6336(#{ … })`.
 fn register_iso(engine: &mut Engine) {
     def(engine, "iso6336", &["pair: &mut mesh", "map"],
-        "ISO 6336-1 method B stiffness: #{ c_prime_th, c_prime, c_gamma_alpha, c_gamma_beta (N/(mm·µm)), c_m, c_r, c_b, q_prime (mm·µm/N), mesh_stiffness, single_stiffness (N/m), n_e1 (rpm), warnings } for a load ≥ 100 N/mm.",
+        "ISO 6336-1 method B stiffness: #{ c_prime_th, c_prime, c_gamma_alpha, c_gamma_beta (stiffness per face width; `/ N_per_mm_um` gives ISO's N/(mm·µm)), c_m, c_r, c_b (plain), q_prime (flexibility, `/ mm_um_per_N`), mesh_stiffness, single_stiffness (N/m), n_e1 (resonance speed), reduced_mass (per face width, kg/m), warnings } for a load ≥ 100 N/mm.",
         |p: &mut Pair| iso_map(p, &Iso6336Options::default()));
     def(engine, "iso6336", &["pair: &mut mesh", "opts: map", "map"],
-        "ISO 6336-1 method B stiffness with #{ torque (N·m), application_factor, web_ratio (b_s/b), rim_thickness (m) }.",
+        "ISO 6336-1 method B stiffness with #{ torque (a torque), application_factor, web_ratio (b_s/b), rim_thickness (a length) }.",
         |p: &mut Pair, m: Map| -> RResult<Map> {
-            let o = Opts::new("iso6336", &m, &["torque", "application_factor", "web_ratio", "rim_thickness"])?;
+            let o = Opts::new("iso6336", &m, &["torque [Nm]", "application_factor", "web_ratio", "rim_thickness [mm]"])?;
             let opts = Iso6336Options {
                 torque: o.f64("torque")?,
                 application_factor: o.f64_or("application_factor", 1.0)?,
@@ -320,17 +318,15 @@ fn register_iso(engine: &mut Engine) {
 /// The `ste` object's properties.
 fn register_ste_getters(engine: &mut Engine) {
     #[rustfmt::skip]
-    let numbers: [Row<Ste, f64>; 6] = [
-        ("mean", "Mean STE over the mesh period (m).", |s| s.result.mean()),
-        ("k_mean_pairs", "Mean secant stiffness of the tooth pairs alone, without the hub twist of the gear bodies (N/m, THEORY §A.10).", |s| s.result.k_mean_pairs()),
-        ("ptp", "Peak-to-peak STE (m).", |s| s.result.ptp()),
-        ("k_mean", "Mean secant mesh stiffness T/(STE·r_b1) (N/m, transverse line of action).", |s| s.result.k_mean()),
-        ("torque", "Pinion torque (N·m).", |s| s.result.torque),
-        ("force", "Transverse base-tangent force F = T/r_b1 (N).", |s| s.result.force),
+    let numbers: [QRow<Ste>; 6] = [
+        ("mean", "m", "Mean STE over the mesh period (m).", |s| s.result.mean()),
+        ("k_mean_pairs", "N/m", "Mean secant stiffness of the tooth pairs alone, without the hub twist of the gear bodies (N/m, THEORY §A.10).", |s| s.result.k_mean_pairs()),
+        ("ptp", "m", "Peak-to-peak STE (m).", |s| s.result.ptp()),
+        ("k_mean", "N/m", "Mean secant mesh stiffness T/(STE·r_b1) (N/m, transverse line of action).", |s| s.result.k_mean()),
+        ("torque", "N*m", "Pinion torque (N·m).", |s| s.result.torque),
+        ("force", "N", "Transverse base-tangent force F = T/r_b1 (N).", |s| s.result.force),
     ];
-    for (name, doc, f) in numbers {
-        getter(engine, "ste", name, "number", doc, f);
-    }
+    qgetters(engine, "ste", &numbers);
     #[rustfmt::skip]
     let curves: [Row<Ste, Series>; 3] = [
         ("k", "Secant mesh stiffness over mesh phase (N/m).", |s| s.k()),
@@ -388,7 +384,7 @@ fn register_ste_results(engine: &mut Engine) {
         engine,
         "harmonics",
         &["s: &mut ste", "n: int", "array"],
-        "STE harmonics 1..n of the mesh frequency as [#{ order, amplitude (m), phase (rad) }].",
+        "STE harmonics 1..n of the mesh frequency as [#{ order, amplitude (a length), phase (an angle) }].",
         |s: &mut Ste, n: INT| -> RResult<Array> {
             if !(1..=1000).contains(&n) {
                 return fail(format!("harmonics: n = {n} must lie in 1..=1000"));
@@ -400,8 +396,8 @@ fn register_ste_results(engine: &mut Engine) {
                 .map(|(h, (a, p))| {
                     let mut m = Map::new();
                     m.insert("order".into(), Dynamic::from_int(h as INT + 1));
-                    m.insert("amplitude".into(), Dynamic::from_float(a));
-                    m.insert("phase".into(), Dynamic::from_float(p));
+                    m.insert("amplitude".into(), qv(a, "m"));
+                    m.insert("phase".into(), qv(p, "rad"));
                     Dynamic::from_map(m)
                 })
                 .collect())
@@ -485,21 +481,21 @@ fn plot_of(curves: &[Series], title: &str) -> crate::plot::LinePlot {
 fn iso_map(p: &Pair, opts: &Iso6336Options) -> RResult<Map> {
     let iso = stiffness::iso6336(p, opts);
     let mut m = Map::new();
-    let mut put = |k: &str, v: f64| {
-        m.insert(k.into(), Dynamic::from_float(v));
+    let mut put = |k: &str, v: f64, unit: &str| {
+        m.insert(k.into(), qv_in(v, unit));
     };
-    put("q_prime", iso.q_prime);
-    put("c_prime_th", iso.c_prime_th);
-    put("c_prime", iso.c_prime);
-    put("c_gamma_alpha", iso.c_gamma_alpha);
-    put("c_gamma_beta", iso.c_gamma_beta);
-    put("c_m", iso.c_m);
-    put("c_r", iso.c_r);
-    put("c_b", iso.c_b);
-    put("mesh_stiffness", iso.mesh_stiffness());
-    put("single_stiffness", iso.single_stiffness());
-    put("n_e1", iso.resonance_speed);
-    put("reduced_mass", iso.reduced_mass);
+    put("q_prime", iso.q_prime, "mm_um_per_N");
+    put("c_prime_th", iso.c_prime_th, "N_per_mm_um");
+    put("c_prime", iso.c_prime, "N_per_mm_um");
+    put("c_gamma_alpha", iso.c_gamma_alpha, "N_per_mm_um");
+    put("c_gamma_beta", iso.c_gamma_beta, "N_per_mm_um");
+    put("c_m", iso.c_m, "");
+    put("c_r", iso.c_r, "");
+    put("c_b", iso.c_b, "");
+    put("mesh_stiffness", iso.mesh_stiffness(), "N/m");
+    put("single_stiffness", iso.single_stiffness(), "N/m");
+    put("n_e1", iso.resonance_speed, "rpm");
+    put("reduced_mass", iso.reduced_mass, "kg/mm");
     m.insert(
         "warnings".into(),
         Dynamic::from_array(iso.warnings.into_iter().map(Dynamic::from).collect()),

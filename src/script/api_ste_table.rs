@@ -3,6 +3,7 @@
 
 use super::api_ste::ste_options;
 use super::args::{count, engine_err, fail, Opts, RResult};
+use super::quantity_ops::qv;
 use super::{def, getter, warn_call, Ctx};
 use crate::finite::NonFinite;
 use crate::geometry::{Gear, Pair};
@@ -39,7 +40,7 @@ fn import_options(map: &Map) -> RResult<(Gear, ImportOptions)> {
         map,
         &[
             "pinion",
-            "torque",
+            "torque [Nm]",
             "angle_unit",
             "ste_unit",
             "positions",
@@ -97,11 +98,11 @@ pub(super) fn register_type(engine: &mut Engine) {
 pub(super) fn register_tables(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "ste_table", &["pair: &mut mesh", "opts: map", "ste_table"],
-        "STE and mesh stiffness tables k(φ, T) over mesh phase and #{ torques: [N·m, ascending], … } (other options as ste) for models whose torque varies.",
+        "STE and mesh stiffness tables k(φ, T) over mesh phase and #{ torques: [torques, ascending, e.g. [25*Nm, 50*Nm, 100*Nm]], … } (other options as ste) for models whose torque varies.",
         move |nc: NativeCallContext, p: &mut Pair, map: Map| -> RResult<SteTab> {
             let (opts, _, torques) = ste_options(&map)?;
             let Some(torques) = torques else {
-                return fail("ste_table: option `torques` (array of N·m, ascending) is required");
+                return fail("ste_table: option `torques` (an array of torques, ascending, e.g. [25*Nm, 50*Nm, 100*Nm]) is required");
             };
             let table = stiffness::ste_table(p, &torques, &opts).map_err(engine_err)?;
             let _ = (&nc, &c);
@@ -109,7 +110,7 @@ pub(super) fn register_tables(engine: &mut Engine, ctx: &Ctx) {
         });
     let c = Arc::clone(ctx);
     def(engine, "ste_table", &["path: string", "opts: map", "ste_table"],
-        "Import an STE table from CSV (path relative to the script): columns phase | angle_rad | angle_deg | angle, optional torque (N·m), ste_m | ste_mm | ste_um | ste; #{ pinion: gear (required), torque (N·m, if no column), angle_unit \"rad\"|\"deg\", ste_unit \"m\"|\"mm\"|\"um\", positions, non_finite \"refuse\" (default: NaN, inf, 1e400 are errors naming line and column) | \"skip\" (drop such rows, with a warning) }.",
+        "Import an STE table from CSV (path relative to the script): columns phase | angle_rad | angle_deg | angle, optional torque (N·m), ste_m | ste_mm | ste_um | ste; #{ pinion: gear (required), torque (a torque, if no column), angle_unit \"rad\"|\"deg\", ste_unit \"m\"|\"mm\"|\"um\", positions, non_finite \"refuse\" (default: NaN, inf, 1e400 are errors naming line and column) | \"skip\" (drop such rows, with a warning) }.",
         move |nc: NativeCallContext, path: &str, map: Map| -> RResult<SteTab> {
             let (pinion, opts) = import_options(&map)?;
             let full = c.input_path(path).map_err(|e| format!("ste_table: {e}"))?;
@@ -144,20 +145,20 @@ fn register_table_methods(engine: &mut Engine, ctx: &Ctx) {
         "ste_table",
         "torques",
         "array",
-        "Torques of the rows (N·m).",
+        "Torques of the rows (torques).",
         |t: &mut SteTab| -> Array {
             t.table
                 .ste
                 .torques
                 .iter()
-                .map(|x| Dynamic::from_float(*x))
+                .map(|x| qv(*x, "N*m"))
                 .collect()
         },
     );
-    def(engine, "k_at", &["t: &mut ste_table", "torque: number", "series"],
-        "Mesh stiffness over mesh phase at `torque` (N·m), interpolated linearly between rows (N/m).",
+    def(engine, "k_at", &["t: &mut ste_table", "torque: quantity (Nm)", "series"],
+        "Mesh stiffness over mesh phase at `torque` (a torque), interpolated linearly between rows (N/m).",
         |t: &mut SteTab, torque: Dynamic| -> RResult<Series> {
-            let tq = super::args::num(&torque, "k_at: torque")?;
+            let tq = super::args::qnum(&torque, "k_at: torque", "Nm")?;
             let n = t.table.k.n;
             let phase = (0..n).map(|i| i as f64 / n as f64).collect();
             Series::new(&format!("k at {} N·m", fmt_num(tq)), "N/m", "mesh phase", "cycles", phase, t.table.k.at_torque(tq)).map_err(engine_err)
@@ -175,10 +176,10 @@ fn register_table_methods(engine: &mut Engine, ctx: &Ctx) {
     def(
         engine,
         "ste_at",
-        &["t: &mut ste_table", "torque: number", "series"],
-        "STE over mesh phase at `torque` (N·m), interpolated linearly between rows (m).",
+        &["t: &mut ste_table", "torque: quantity (Nm)", "series"],
+        "STE over mesh phase at `torque` (a torque), interpolated linearly between rows (m).",
         |t: &mut SteTab, torque: Dynamic| -> RResult<Series> {
-            let tq = super::args::num(&torque, "ste_at: torque")?;
+            let tq = super::args::qnum(&torque, "ste_at: torque", "Nm")?;
             let tqs = &t.table.ste.torques;
             if let (Some(lo), Some(hi)) = (tqs.first(), tqs.last()) {
                 if !(tq >= lo * (1.0 - 1e-9) && tq <= hi * (1.0 + 1e-9)) {

@@ -170,6 +170,7 @@ pub fn case_values(case: &Case) -> Result<Vec<(String, Dynamic)>, String> {
 /// A script value as JSON (numbers, strings, booleans, arrays and maps of them).
 pub fn to_json(v: &Dynamic, what: &str) -> Result<serde_json::Value, String> {
     super::limits::check_nesting(v, what).map_err(|e| super::errors::leaf_message(&e))?;
+    let v = &super::quantity_ops::to_si(v);
     if let Ok(x) = v.as_float() {
         return Ok(serde_json::Value::from(x));
     }

@@ -240,6 +240,21 @@ pub fn check_param(name: &str, given: &Dynamic, default: &Dynamic) -> Result<(),
     ))
 }
 
+/// `v` with every quantity in it (in arrays and maps too) replaced by its SI number, for files
+/// (JSON records are SI, docs/DESIGN.md §2).
+pub fn to_si(v: &Dynamic) -> Dynamic {
+    if let Some(q) = v.clone().try_cast::<Quantity>() {
+        return Dynamic::from_float(q.value);
+    }
+    if let Some(a) = v.read_lock::<rhai::Array>() {
+        return Dynamic::from_array(a.iter().map(to_si).collect());
+    }
+    if let Some(m) = v.read_lock::<rhai::Map>() {
+        return Dynamic::from_map(m.iter().map(|(k, x)| (k.clone(), to_si(x))).collect());
+    }
+    v.clone()
+}
+
 /// Register the quantity type and its operators on `engine`.
 pub fn register(engine: &mut Engine) {
     engine.register_type_with_name::<Quantity>("quantity");
@@ -300,6 +315,24 @@ pub fn register(engine: &mut Engine) {
         ..q
     });
     engine.register_fn("sqrt", |q: Quantity| q.sqrt().map(out).map_err(err));
+    // Plain numbers print with 6 significant digits too (`7000`, not `7000.000000000001`).
+    engine.register_fn("to_string", |x: f64| crate::quantity::fmt_sig(x));
+    engine.register_fn("to_debug", |x: f64| crate::quantity::fmt_sig(x));
+    // Trigonometry takes angles: sin(20*deg); a plain number is taken as radians there, as the
+    // script language's own functions do.
+    for (name, f) in [
+        ("sin", f64::sin as fn(f64) -> f64),
+        ("cos", f64::cos),
+        ("tan", f64::tan),
+    ] {
+        engine.register_fn(name, move |q: Quantity| -> RResult<f64> {
+            if q.dim == Dim::ANGLE {
+                Ok(f(q.value))
+            } else {
+                Err(format!("{name} takes an angle (e.g. 20*deg), got {} ({q})", q.dim.describe()).into())
+            }
+        });
+    }
     engine.register_fn("to_unit", |q: Quantity, u: Quantity| -> RResult<String> {
         if q.dim != u.dim {
             return Err(err(Mismatch {
