@@ -14,7 +14,7 @@ let duration = 10 * s;
 let t = linspace(0, duration, 201);
 let f = [];
 for ti in t {
-    let speed = n_start + (n_end - n_start) * ti / duration;   // rad/s, constant acceleration
+    let speed = n_start + (n_end - n_start) * ti / duration;   // a rotation speed, constant acceleration
     f.push(u::mesh_frequency(z1, speed));
 }
 let f_mesh = series(t, f, #{ name: "mesh frequency", unit: "Hz" });
@@ -24,4 +24,4 @@ plot([f_mesh, f_mesh * 2], #{ title: "Mesh orders over the paper's run-up",
                               labels: ["1st mesh order", "2nd mesh order"] }).save("quickstart_mesh_orders.svg");
 
 // f_m = z·n/60 at the top speed: 28 × 15000 / 60 = 7000 Hz (exact arithmetic, roundoff only).
-assert_close(f_mesh.max(), z1 * 15000.0 / 60.0, 1e-12, "mesh frequency at 15000 rpm");
+assert_close(f_mesh.max(), z1 * 15000.0 / 60.0 * Hz, 1e-12, "mesh frequency at 15000 rpm");

@@ -32,7 +32,7 @@ rigid.to_csv("02_ste.csv");
 
 // ISO 6336-1 method B, the standard's estimate of the same stiffness.
 let iso = pair.iso6336();
-print(`ISO 6336: c' = ${fmt(iso.c_prime)} N/(mm·µm), c_γα = ${fmt(iso.c_gamma_alpha)} N/(mm·µm), n_E1 = ${fmt(iso.n_e1)} rpm`);
+print(`ISO 6336: c' = ${fmt(iso.c_prime / N_per_mm_um)} N/(mm·µm), c_γα = ${fmt(iso.c_gamma_alpha / N_per_mm_um)} N/(mm·µm), n_E1 = ${iso.n_e1}`);
 
 // --- checks ---------------------------------------------------------------------------------
 // Eq. 4 by hand at the first mesh position: k = T / (STE · r_b1) (definition, roundoff only).

@@ -23,7 +23,7 @@ print(plain);
 print(relieved);
 plot([plain, relieved]).save("03_ste_with_tip_relief.svg");
 
-let torques = [20, 40, 60, 80, 100, 120, 150, 200];
+let torques = [20*Nm, 40*Nm, 60*Nm, 80*Nm, 100*Nm, 120*Nm, 150*Nm, 200*Nm];
 ste::harris_map(pair, torques, [0.0, amount / 2, amount], #{}).save("03_harris_map.svg");
 
 // --- checks ---------------------------------------------------------------------------------

@@ -12,16 +12,18 @@ let pair = mesh(gear(data + #{ name: "pinion", teeth: 28, helix_angle: 20*deg })
 let ste = pair.ste(#{ torque: 100*Nm });
 
 // The paper's inertias (Table 2): 0.0115 kg·m² for both gears; 5 % damping on the mean stiffness.
-let model = oned(pair, #{ stiffness: ste, inertia1: 0.0115, inertia2: 0.0115, damping_ratio: 0.05 });
+let inertia = 0.0115 * kg*m**2;
+let model = oned(pair, #{ stiffness: ste, inertia1: inertia, inertia2: inertia, damping_ratio: 0.05 });
 print(model);
 
 // --- the natural frequency by hand -----------------------------------------------------------
 let rb1 = pair.pinion.base_radius;
 let rb2 = pair.wheel.base_radius;
-let m_eq = 0.0115 * 0.0115 / (0.0115 * rb2 * rb2 + 0.0115 * rb1 * rb1);
+let m_eq = inertia * inertia / (inertia * rb2 * rb2 + inertia * rb1 * rb1);   // a mass
+// √(k/m) is an angular frequency (1/s); one cycle is 2π of it.
 let f_n = sqrt(ste.k_mean / m_eq) / (2.0 * PI());
-let n_res = 60.0 * f_n / 28.0;                      // pinion speed with f_m = f_n (rpm)
-print(`f_n = ${fmt(f_n)} Hz; primary resonance at ${fmt(n_res)} rpm, superharmonics at ${fmt(n_res / 2)} and ${fmt(n_res / 3)} rpm`);
+let n_res = f_n / 28 * rev;                          // pinion speed with f_m = f_n: one revolution per 28 mesh cycles
+print(`f_n = ${fmt(f_n / Hz)} Hz; primary resonance at ${fmt(n_res)}, superharmonics at ${fmt(n_res / 2)} and ${fmt(n_res / 3)}`);
 assert_close(model.equivalent_mass, m_eq, 1e-12, "equivalent mass");
 assert_close(model.natural_frequency, f_n, 1e-9, "natural frequency");
 
@@ -34,13 +36,13 @@ let peak = r.envelope("force_max");
 // The envelope peaks near the primary resonance. Tolerance 4 %: the TVMS itself shifts the
 // parametric resonance up by about 1 % (its mean is not its effective stiffness), and a
 // run-up passes the peak late by a fraction of the half-power band (ζ = 5 %).
-assert_close(peak.x_at_max() / rpm, n_res, 0.04, "primary resonance speed");
+assert_close(peak.x_at_max(), n_res, 0.04, "primary resonance speed");
 // Superharmonics: local peaks in the bands around n_res/2 and n_res/3, weaker than the primary.
-let half = peak.slice_x(0.4 * n_res * rpm, 0.6 * n_res * rpm);
-assert_close(half.x_at_max() / rpm, n_res / 2, 0.06, "2nd superharmonic (f_m = f_n/2)");
-let third = peak.slice_x(0.28 * n_res * rpm, 0.39 * n_res * rpm);
-assert_close(third.x_at_max() / rpm, n_res / 3, 0.06, "3rd superharmonic (f_m = f_n/3)");
+let half = peak.slice_x(0.4 * n_res, 0.6 * n_res);
+assert_close(half.x_at_max(), n_res / 2, 0.06, "2nd superharmonic (f_m = f_n/2)");
+let third = peak.slice_x(0.28 * n_res, 0.39 * n_res);
+assert_close(third.x_at_max(), n_res / 3, 0.06, "3rd superharmonic (f_m = f_n/3)");
 assert(half.max() < peak.max() && third.max() < peak.max(), "the primary resonance is the strongest");
 // Far below resonance the mesh force is quasi-static: its mean is T/r_b1 (1 % for the TVMS ripple).
 let slow = r.mesh_force.slice_x(0.0, 0.2*s);
-assert_close(slow.mean(), 100.0 / rb1, 0.01, "quasi-static mean force");
+assert_close(slow.mean(), 100.0*Nm / rb1, 0.01, "quasi-static mean force");

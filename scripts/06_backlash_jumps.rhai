@@ -12,10 +12,10 @@ let pair = mesh(gear(data + #{ name: "pinion", teeth: 28 }), gear(data + #{ name
                 #{ backlash: 50*um });
 let light = 10 * Nm;
 let ste = pair.ste(#{ torque: light });
-let model = oned(pair, #{ stiffness: ste, excitation: "ste", inertia1: 0.0115, inertia2: 0.0115,
+let model = oned(pair, #{ stiffness: ste, excitation: "ste", inertia1: 0.0115*kg*m**2, inertia2: 0.0115*kg*m**2,
                           damping_ratio: 0.03 });
 print(model);
-let w_res = model.resonance_speed;                    // rad/s, f_m = f_n
+let w_res = model.resonance_speed;                    // the pinion speed with f_m = f_n
 
 // Sweep up, then back down, through the primary resonance; each point continues from the last.
 let up = linspace(0.55 * w_res, 1.2 * w_res, 27);
@@ -45,7 +45,7 @@ for i in 0..n {
     let gap = abs(r_up.force_max[i] - r_down.force_max[n - 1 - i]);
     if gap > largest_gap { largest_gap = gap; }
 }
-print(`largest up/down difference ${fmt(largest_gap)} N (static force ${fmt(f_static)} N)`);
+print(`largest up/down difference ${fmt(largest_gap)} (static force ${fmt(f_static)})`);
 assert(largest_gap > 0.2 * f_static, "up and down sweeps differ inside the hysteresis band");
 // Above the band both branches agree (the response is unique there): 1 % of the static force.
 assert_close(r_up.force_max[n - 1], r_down.force_max[0], 0.01, "unique response above the hysteresis band");

@@ -54,15 +54,15 @@ for i in 0..12 {
 }
 
 // --- Campbell diagram: where a run-up from 1000 to 15000 rpm will ring -----------------------
-let cd = box.campbell(#{ speeds: [1000*rpm, 15000*rpm], modes: 12, mesh_harmonics: 2, f_max: 15000 });
+let cd = box.campbell(#{ speeds: [1000*rpm, 15000*rpm], modes: 12, mesh_harmonics: 2, f_max: 15000*Hz });
 cd.save("08_campbell.svg");
 for c in cd.crossings {
-    if c.order >= 28.0 { print(`mesh order ${c.order}× crosses mode ${c.mode + 1} at ${fmt(c.speed / rpm)} rpm (${fmt(c.frequency)} Hz)`); }
+    if c.order >= 28.0 { print(`mesh order ${c.order}× crosses mode ${c.mode + 1} at ${fmt(c.speed)} (${fmt(c.frequency)})`); }
 }
 // Count check: the 28× line sweeps 28·1000/60 … 28·15000/60 Hz, so it must cross exactly the
 // modes whose (speed-independent, no gyroscopics) frequency lies in that band.
 let expected = 0;
-for f in modes.frequencies { if f > 28.0 * 1000.0 / 60.0 && f < 28.0 * 15000.0 / 60.0 { expected += 1; } }
+for f in modes.frequencies { if f > 28 * (1000*rpm / rev) && f < 28 * (15000*rpm / rev) { expected += 1; } }
 let found = 0;
 for c in cd.crossings { if c.order == 28.0 { found += 1; } }
 assert_close(found, expected, 0.0, "28× crossings = modes inside the swept mesh-frequency band");
@@ -75,8 +75,8 @@ assert_close(found, expected, 0.0, "28× crossings = modes inside the swept mesh
 import "std/bearings" as brg;
 let ex = ball_bearing(#{ balls: 6, ball_diameter: 11.1*mm, pitch_diameter: 43.5*mm,
                          inner_groove_radius: 5.772*mm, outer_groove_radius: 5.883*mm, load: 1000*N,
-                         material: #{ name: "bearing steel", E: 210*GPa, nu: 0.3, rho: 7850 } });  // the example's E
-assert_close(1.5 * 1000.0 / ex.radial, 16.9905*um, 0.01, "ball-bearing deflection vs ISO/TS 16281 example");
+                         material: #{ name: "bearing steel", E: 210*GPa, nu: 0.3, rho: 7850*kg/m**3 } });  // the example's E
+assert_close(1.5 * 1000.0*N / ex.radial, 16.9905*um, 0.01, "ball-bearing deflection vs ISO/TS 16281 example");
 let r_in = 0.0;
 for r in st.reactions { if r.name == "input A" { r_in = sqrt(r.fx * r.fx + r.fy * r.fy); } }
-print(`an SKF 6205 carrying the ${fmt(r_in)} N of bearing "input A" is ${fmt(brg::skf_6205(r_in).radial)} N/m radially`);
+print(`an SKF 6205 carrying the ${fmt(r_in)} of bearing "input A" is ${fmt(brg::skf_6205(r_in).radial)} radially`);

@@ -24,8 +24,8 @@ fn build(p1, w1, p2, w2, stage1, stage2, element) {
     box.mount(p2, "intermediate", 110*mm);
     box.mount(w2, "output", 110*mm);
     for name in ["input", "intermediate", "output"] {
-        box.bearing(name, 0*mm, #{ name: `${name} A`, radial: 8e8, axial: 2e8 });
-        box.bearing(name, 160*mm, #{ name: `${name} B`, radial: 8e8 });
+        box.bearing(name, 0*mm, #{ name: `${name} A`, radial: 8e8*N_per_m, axial: 2e8*N_per_m });
+        box.bearing(name, 160*mm, #{ name: `${name} B`, radial: 8e8*N_per_m });
     }
     box.connect(stage1);
     box.connect(stage2, #{ psi: 60*deg });
@@ -43,15 +43,15 @@ st.plot("torque").save("09_two_stage_torque.svg");
 
 // --- checks -------------------------------------------------------------------------------------
 // The output brake reacts the input torque times both ratios (statics; 1e-6 for the penalty brake).
-assert_close(abs(st.brake_torques[0]), 50.0 * (53.0 / 28.0) * (47.0 / 21.0), 1e-6, "two-stage torque ratio");
+assert_close(abs(st.brake_torques[0]), 50.0*Nm * (53.0 / 28.0) * (47.0 / 21.0), 1e-6, "two-stage torque ratio");
 // Both meshes carry their share: F_n = T_pinion / (r_b cos β_b) at each stage.
-assert_close(st.mesh_force(stage1), 50.0 / (p1.base_radius * cos(stage1.base_helix_angle)), 1e-6, "stage 1 force");
-assert_close(st.mesh_force(stage2), 50.0 * 53.0 / 28.0 / p2.base_radius, 1e-6, "stage 2 force");
+assert_close(st.mesh_force(stage1), 50.0*Nm / (p1.base_radius * cos(stage1.base_helix_angle)), 1e-6, "stage 1 force");
+assert_close(st.mesh_force(stage2), 50.0*Nm * 53.0 / 28.0 / p2.base_radius, 1e-6, "stage 2 force");
 // Modes converge with mesh refinement: 10 → 5 → 2.5 mm elements, the change shrinks (h²).
 let m5 = build(p1, w1, p2, w2, stage1, stage2, 5*mm).modes(10);
 let m25 = build(p1, w1, p2, w2, stage1, stage2, 2.5*mm).modes(10);
 for i in 0..10 {
     let d1 = abs(modes.frequencies[i] - m5.frequencies[i]);
     let d2 = abs(m5.frequencies[i] - m25.frequencies[i]);
-    assert(d2 <= 0.6 * d1 + 1e-6 * m25.frequencies[i], `mode ${i + 1} converges (${fmt(d1)} Hz then ${fmt(d2)} Hz)`);
+    assert(d2 <= 0.6 * d1 + 1e-6 * m25.frequencies[i], `mode ${i + 1} converges (${fmt(d1)} then ${fmt(d2)})`);
 }

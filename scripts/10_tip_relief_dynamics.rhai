@@ -21,7 +21,7 @@ fn study(p) {
     let opts = #{ torque: p.torque };
     if p.relief > 0.0 { opts += ste_lib::long_tip_relief(pair, p.relief); }
     let ste = pair.ste(opts);
-    let r = oned(pair, #{ stiffness: ste, inertia1: 0.0115, inertia2: 0.0115, damping_ratio: 0.05 })
+    let r = oned(pair, #{ stiffness: ste, inertia1: 0.0115*kg*m**2, inertia2: 0.0115*kg*m**2, damping_ratio: 0.05 })
               .simulate(runup(3000*rpm, 8000*rpm, 2*s));
     #{ relief_um: p.relief / um, ste_ptp_um: ste.ptp / um, dynamic_factor: r.dynamic_factor }
 }

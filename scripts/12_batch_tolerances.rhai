@@ -23,9 +23,10 @@ fn study(c) {
     let opts = #{ torque: c.torque, misalignment: c.misalignment };
     if c.relief > 0.0 { opts += ste_lib::long_tip_relief(pair, c.relief); }
     let ste = pair.ste(opts);
-    let model = oned(pair, #{ stiffness: ste, inertia1: 0.0115, inertia2: 0.0115, damping_ratio: 0.05 });
-    // Through the primary resonance, 60·f_n/z1 rpm (tutorial 5), from 0.7 to 1.3 times it.
-    let n_res = 60.0 * model.natural_frequency / 28.0 * rpm;
+    let model = oned(pair, #{ stiffness: ste, inertia1: 0.0115*kg*m**2, inertia2: 0.0115*kg*m**2, damping_ratio: 0.05 });
+    // Through the primary resonance, f_n/z1 revolutions per second (tutorial 5), from 0.7 to
+    // 1.3 times it.
+    let n_res = model.natural_frequency / 28.0 * rev;
     let r = model.simulate(runup(0.7 * n_res, 1.3 * n_res, 0.4*s), #{ steps_per_mesh: 128 });
     #{ ste_mean: ste.mean, ste_ptp: ste.ptp, k_mean: ste.k_mean, dynamic_factor: r.dynamic_factor,
        resonance_rpm: n_res / rpm, peak_rpm: r.envelope("force_max").x_at_max() / rpm }
@@ -55,7 +56,7 @@ print(doe_lib::table(shown, ["mis_um", "relief_um", "torque", "ste_ptp_um", "k_m
 let curves = [];
 for relief in [0.0, 5.0, 10.0, 15.0] {
     let x = []; let y = [];
-    for s in shown { if abs(s.relief_um - relief) < 1e-9 && s.torque == 150.0 { x.push(s.mis_um); y.push(s.dyn_factor); } }
+    for s in shown { if abs(s.relief_um - relief) < 1e-9 && s.torque == 150*Nm { x.push(s.mis_um); y.push(s.dyn_factor); } }
     assert(x.len() == 4, "four misalignments per relief");
     curves.push(series(x, y, #{ name: `relief ${relief} µm`, unit: "", x_name: "misalignment", x_unit: "µm" }));
 }

@@ -16,12 +16,13 @@ let box = paper::gearbox(pair, torque, #{});
 // The STE with flexible shafts at the operating torque (the paper's case 2), and the table over
 // torques with that misalignment held on every row: the mesh's own force–deflection there.
 let ste = box.ste(pair, #{ torque: torque, shafts: "flexible" });
-let table = box.ste_table(pair, #{ torques: [25, 50, 75, 100, 150, 200, 300, 400], torque: torque });
+let table = box.ste_table(pair, #{ torques: [25*Nm, 50*Nm, 75*Nm, 100*Nm, 150*Nm, 200*Nm, 300*Nm, 400*Nm], torque: torque });
 print(ste);
 print(table);
 
 // Three laws, the same 1D model (Table 2's inertias, 5 % damping, 50 µm backlash).
-let base = #{ torque: torque, inertia1: 0.0115, inertia2: 0.0115, damping_ratio: 0.05 };
+let inertia = 0.0115 * kg*m**2;
+let base = #{ torque: torque, inertia1: inertia, inertia2: inertia, damping_ratio: 0.05 };
 let secant  = oned(pair, base + #{ stiffness: ste });
 let tangent = oned(pair, base + #{ stiffness: table, law: "tangent" });
 let fdf     = oned(pair, base + #{ stiffness: table, law: "fdf" });
@@ -30,7 +31,7 @@ print(fdf);
 // A damping ratio is taken on the model's mean stiffness: the secant's for eq. 4, the tangent's
 // (the stiffness of the mode) for the FDF. With the secant model's damping coefficient instead
 // the FDF is less damped: that is the comparison of issue 12 (about 6470 N at 4452 rpm).
-let fdf_c = oned(pair, #{ torque: torque, inertia1: 0.0115, inertia2: 0.0115, stiffness: table,
+let fdf_c = oned(pair, #{ torque: torque, inertia1: inertia, inertia2: inertia, stiffness: table,
                          law: "fdf", damping: secant.damping_coefficient });
 
 let sweep = runup(1000*rpm, 15000*rpm, 10*s);
@@ -39,7 +40,7 @@ let curves = [];
 for c in [["secant", secant], ["tangent", tangent], ["fdf", fdf], ["fdf_c", fdf_c]] {
     let r = c[1].simulate(sweep, #{ record: ["envelopes"] });
     let peak = r.envelope("force_max");
-    results[c[0]] = #{ force: peak.max(), rpm: peak.x_at_max() / rpm, df: r.dynamic_factor };
+    results[c[0]] = #{ force: peak.max(), speed: peak.x_at_max(), df: r.dynamic_factor };
     curves.push(against_rpm(peak));
 }
 plot(curves, #{ title: "Case 2 run-up: largest mesh force per mesh cycle", y_label: "mesh force (N)",
@@ -61,7 +62,7 @@ print("");
 print("law       peak force   at          dynamic factor");
 for name in ["secant", "tangent", "fdf", "fdf_c"] {
     let v = results[name];
-    print(`${name}   ${fmt(v.force)} N   ${fmt(v.rpm)} rpm   ${fmt(v.df)}`);
+    print(`${name}   ${fmt(v.force)}   ${fmt(v.speed)}   ${fmt(v.df)}`);
 }
 
 // --- checks -------------------------------------------------------------------------------------
@@ -76,10 +77,10 @@ assert(tangent.mean_stiffness > 1.3 * secant.mean_stiffness, "the tangent is wel
 // 60·f_n/z1 (within 5 %). The FDF's swing (±3400 N about 2267 N) spans the curve from nearly
 // unloaded, where it is soft, to 250 N·m: its resonance lies between the secant's and the
 // tangent's, well above the secant's (measured 4475 rpm against 3500 and 4924).
-let rpm_tangent = 60.0 * tangent.natural_frequency / 28.0;
-assert_close(results.tangent.rpm, rpm_tangent, 0.05, "tangent resonance");
-assert_close(results.secant.rpm, 60.0 * secant.natural_frequency / 28.0, 0.05, "secant resonance");
-assert(results.fdf.rpm > 1.15 * results.secant.rpm && results.fdf.rpm < rpm_tangent,
+let speed_tangent = tangent.natural_frequency / 28.0 * rev;
+assert_close(results.tangent.speed, speed_tangent, 0.05, "tangent resonance");
+assert_close(results.secant.speed, secant.natural_frequency / 28.0 * rev, 0.05, "secant resonance");
+assert(results.fdf.speed > 1.15 * results.secant.speed && results.fdf.speed < speed_tangent,
        "the FDF resonance lies between the secant's and the tangent's");
 // Dynamic factor ordering: the FDF, stiffer than the secant and nonlinear, carries the largest
 // dynamic force; less damping (the secant's coefficient on a stiffer mode) raises it further.
@@ -87,11 +88,11 @@ assert(results.fdf.df > results.secant.df && results.fdf.df > results.tangent.df
        "the FDF peak force exceeds the linear laws'");
 assert(results.fdf_c.df > results.fdf.df, "less damping, a larger peak");
 // The table's rows reach 400 N·m, above the run's peak force: no extrapolation warning.
-assert(results.fdf.force * pair.pinion.base_radius < 400.0, "the run stays inside the table");
+assert(results.fdf.force * pair.pinion.base_radius < 400*Nm, "the run stays inside the table");
 // With the misalignment following the load on each row (no `torque` given), gaps and loads
 // scale together and the STE is proportional to the torque: every row has the same secant
 // stiffness, and the FDF of such a table is the secant law.
-let following = box.ste_table(pair, #{ torques: [50, 100, 200] });
+let following = box.ste_table(pair, #{ torques: [50*Nm, 100*Nm, 200*Nm] });
 let k_means = [];
 for t in following.torques { k_means.push(following.k_at(t).mean()); }
 assert_close(k_means[0], k_means[2], 1e-6, "load-following misalignment: STE ∝ torque");

@@ -23,7 +23,7 @@ let skewed = box.face_load(pair, #{ slices: n, misalignment: -10*um });
 let crowned = box.face_load(pair, #{ slices: n, misalignment: -10*um, crowning: 3*um });
 for c in [["aligned", aligned], ["misaligned 10 µm", skewed], ["misaligned + crowned", crowned]] {
     let f = c[1];
-    print(`${c[0]}: load centroid ${fmt((f.centroid - 0.5 * b) / mm)} mm off the face centre, tilt ${fmt(f.tilt / 1e-6)} µrad, ${f.in_contact} of ${n} slices in contact`);
+    print(`${c[0]}: load centroid ${fmt((f.centroid - 0.5 * b) / mm)} mm off the face centre, tilt ${fmt(f.tilt / rad / 1e-6)} µrad, ${f.in_contact} of ${n} slices in contact`);
 }
 
 // The LTCA with the flexible shafts' misalignment (tutorial 8), averaged over a mesh period and

@@ -3,7 +3,7 @@
 //! ```rhai
 //! import "std/doe" as doe;
 //! fn study(p) { let s = pair.ste(#{ torque: p.torque }); #{ torque: p.torque, ptp: s.ptp } }
-//! let rows = doe(doe::grid(#{ torque: [50, 100, 200] }), Fn("study"));
+//! let rows = doe(doe::grid(#{ torque: [50*Nm, 100*Nm, 200*Nm] }), Fn("study"));
 //! print(doe::table(rows, ["torque", "ptp"]));
 //! ```
 
@@ -34,7 +34,7 @@ fn pad(text, width) {
 }
 
 /// A text table of result maps, one row per result, the given columns (numbers with 4
-/// significant digits).
+/// significant digits, quantities with their unit).
 fn table(rows, columns) {
     let out = "";
     for c in columns { out += pad(c, 14); }
@@ -42,7 +42,7 @@ fn table(rows, columns) {
     for r in rows {
         for c in columns {
             let v = r[c];
-            if type_of(v) == "f64" || type_of(v) == "i64" { out += pad(fmt(v), 14); } else { out += pad(`${v}`, 14); }
+            if type_of(v) == "f64" || type_of(v) == "i64" || type_of(v) == "quantity" { out += pad(fmt(v), 14); } else { out += pad(`${v}`, 14); }
         }
         out += "\n";
     }

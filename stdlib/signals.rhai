@@ -8,13 +8,13 @@
 //! report("runup.html", a.plots, #{ title: "run-up" });
 //! ```
 
-/// Speed series (rad/s over s) of a constant-acceleration run-up from `from` to `to` (rad/s)
-/// in `duration` (s); a coast-down has from > to.
+/// Speed series (rad/s over s) of a constant-acceleration run-up from `from` to `to` (speeds)
+/// in `duration` (a time); a coast-down has from > to.
 fn runup(from, to, duration) {
-    series([0.0, duration], [from, to], #{ name: "speed", unit: "rad/s" })
+    series([0*s, duration], [from, to], #{ name: "speed", unit: "rad/s", x_unit: "s" })
 }
 
-/// Speed series (rad/s over s) through [[t (s), speed (rad/s)], …], linear between the points.
+/// Speed series (rad/s over s) through [[t (a time), speed], …], linear between the points.
 fn profile(points) {
     let t = [];
     let w = [];
@@ -22,7 +22,7 @@ fn profile(points) {
         t.push(p[0]);
         w.push(p[1]);
     }
-    series(t, w, #{ name: "speed", unit: "rad/s" })
+    series(t, w, #{ name: "speed", unit: "rad/s", x_unit: "s" })
 }
 
 /// The first `count` mesh orders of a gear with `teeth` teeth: [z, 2z, …] (multiples of its shaft speed).
@@ -50,7 +50,7 @@ fn envelope_plot(env, title) {
 }
 
 /// Run-up post-processing of `signal` for a gear with `teeth` teeth on the shaft turning at
-/// `speed` (rad/s series): spectrogram over speed in dB with the first `count` mesh orders,
+/// `speed` (a speed series): spectrogram over speed in dB with the first `count` mesh orders,
 /// their order tracks and the per-mesh-cycle envelope. Returns #{ spectrogram, tracks,
 /// envelope, plots } with `plots` ready for `report`.
 fn runup_analysis(signal, speed, teeth, count) {

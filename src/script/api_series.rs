@@ -90,7 +90,7 @@ pub fn to_series(v: &Dynamic, what: &str) -> RResult<Series> {
 fn samples(v: &Dynamic, what: &str) -> RResult<(Vec<f64>, String)> {
     let dim = v
         .read_lock::<Array>()
-        .and_then(|a| a.first().and_then(|x| x.clone().try_cast::<Quantity>()))
+        .and_then(|a| a.iter().find_map(|x| x.clone().try_cast::<Quantity>()))
         .map(|q| q.dim);
     match dim {
         None => Ok((floats(v, what)?, String::new())),
@@ -249,7 +249,11 @@ fn register_constructors(engine: &mut Engine) {
             if n > super::limits::MAX_ARRAY {
                 return fail(format!("linspace: n = {n} exceeds the largest script array, {} elements; use fewer points (a series is not limited this way)", super::limits::MAX_ARRAY));
             }
-            let unit = a.clone().try_cast::<Quantity>().map(|q| q.dim.unit_text()).unwrap_or_default();
+            let unit = [&a, &b]
+                .iter()
+                .find_map(|v| (*v).clone().try_cast::<Quantity>())
+                .map(|q| q.dim.unit_text())
+                .unwrap_or_default();
             let (a, b) = (qnum(&a, "linspace: a", &unit)?, qnum(&b, "linspace: b", &unit)?);
             Ok(linspace(a, b, n).into_iter().map(|v| qv(v, &unit)).collect())
         },

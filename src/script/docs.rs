@@ -173,6 +173,31 @@ pub fn module_entries(engine: &Engine, module: &str, text: &str) -> Vec<Entry> {
     out
 }
 
+/// `geardyn doc dimensions`: the rules of quantities (docs/DESIGN.md §2).
+pub const DIMENSIONS: &str = "\
+quantities: a number with a unit is a value with its dimension (length, mass, time, angle,
+temperature and their products). `3*mm` is a length; `x / mm` is a plain number again;
+`to_unit(x, um)` is its text in µm. Plain numbers stay plain: teeth, ratios, counts, damping
+ratios, friction coefficients, orders. A plain 0 is zero of any dimension.
+
+  +  -  compare   need one dimension (`3*mm + 2*Nm` is an error naming both)
+  *  /  **n       multiply the dimensions; sqrt halves them (sqrt(4*mm**2) is 2 mm)
+  sin cos tan     take an angle: sin(20*deg)
+  min max abs     keep the dimension
+
+angles are a dimension (rad, deg, rev = 2*pi rad); a rotation speed is an angle per time
+(rpm = rev/min); a frequency is cycles per time (Hz). They meet through the revolution:
+`speed / rev` is in Hz, `f * rev` in rpm, so a mesh frequency is `z * speed / rev`. The angle
+is dropped once a length or a mass is in the product (SI counts the radian as 1): torque x
+speed is a power in W, torque / angle a torsional stiffness. A per-time quantity not counted
+in cycles (sqrt(k/m)) prints in 1/s: divide by 2*PI() and by Hz for a number of hertz.
+
+options and arguments declare their unit (`geardyn doc gear` shows `module [mm]`): a plain
+number where a length is expected is refused with the fix, a wrong dimension names both.
+results are quantities and print in the unit of their size with 6 significant digits.
+--set values and param() follow the same rules. Files (CSV, JSON) hold SI numbers.
+";
+
 /// The unit constants of the prelude as a reference table.
 pub fn units_text() -> String {
     let mut s = String::from(
@@ -319,6 +344,9 @@ pub fn render_one_with(
     let name = name.trim();
     if name == "units" {
         return Ok(units_text());
+    }
+    if name == "dimensions" || name == "quantities" {
+        return Ok(DIMENSIONS.to_string());
     }
     if let Some(u) = crate::quantity::unit(name) {
         return Ok(format!(

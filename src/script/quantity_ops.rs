@@ -163,11 +163,22 @@ fn measure_with(v: &Dynamic, what: &str, dim: Dim, usual: &str) -> RResult<f64> 
         .into());
     }
     let x = super::args::plain_num(v, what)?;
-    if dim.is_none() {
+    // A plain zero is zero of any dimension (`backlash: 0`, `[0, 10*s]`), as in sums.
+    if dim.is_none() || x == 0.0 {
         return Ok(x);
     }
     let shown = crate::quantity::fmt_sig(x);
-    Err(format!("{name} is a {}: write `{shown}*{usual}`", dim.describe()).into())
+    Err(format!(
+        "{name} is {}: write `{shown}*{usual}`",
+        with_article(&dim.describe())
+    )
+    .into())
+}
+
+/// "a length (m)", "an angle (rad)".
+fn with_article(what: &str) -> String {
+    let vowel = what.starts_with(|c: char| "aeiou".contains(c));
+    format!("{} {what}", if vowel { "an" } else { "a" })
 }
 
 /// A `--set name=value` text as a script value: an integer, a number, `true`/`false`, a number
@@ -228,8 +239,8 @@ pub fn check_param(name: &str, given: &Dynamic, default: &Dynamic) -> Result<(),
         .unwrap_or_else(|_| given.to_string());
     if got.is_none() {
         return Err(format!(
-            "--set {name}={shown}: `{name}` is a {} (the script's default is {default}): write `--set {name}={shown}*{}`",
-            want.describe(),
+            "--set {name}={shown}: `{name}` is {} (the script's default is {default}): write `--set {name}={shown}*{}`",
+            with_article(&want.describe()),
             usual_unit(want)
         ));
     }
