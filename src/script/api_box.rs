@@ -2,7 +2,8 @@
 //! the 3D model by the engine's builder (`crate::model::Gearbox`). Results of statics and
 //! modes are in `api_box_results.rs`.
 
-use super::args::{engine_err, fail, type_of, Opts, RResult};
+use super::args::{engine_err, fail, qnum, type_of, Opts, RResult};
+use super::quantity_ops::qv;
 use super::{def, Ctx};
 use crate::fe::System;
 use crate::geometry::{Gear, Pair};
@@ -52,12 +53,12 @@ fn shaft_from(map: &Map) -> RResult<ShaftSpec> {
         map,
         &[
             "name",
-            "length",
-            "diameter",
-            "bore",
+            "length [mm]",
+            "diameter [mm]",
+            "bore [mm]",
             "sections",
             "material",
-            "element_length",
+            "element_length [mm]",
         ],
     )?;
     let name = o.str("name")?.unwrap_or_else(|| "shaft".into());
@@ -71,7 +72,7 @@ fn shaft_from(map: &Map) -> RResult<ShaftSpec> {
                     return fail(format!("shaft `{name}`: section {i} must be a map #{{ length, diameter, bore }}"));
                 };
                 let what = format!("shaft `{name}`: section {i}");
-                let so = Opts::new(&what, &m, &["length", "diameter", "bore"])?;
+                let so = Opts::new(&what, &m, &["length [mm]", "diameter [mm]", "bore [mm]"])?;
                 Ok(SectionSpec { length: so.req_f64("length")?, outer_diameter: so.req_f64("diameter")?, inner_diameter: so.f64_or("bore", 0.0)? })
             }).collect::<RResult<Vec<_>>>()?
         }
@@ -174,18 +175,18 @@ fn bearing_from(shaft: &str, position: f64, map: &Map, index: usize) -> RResult<
         map,
         &[
             "name",
-            "radial",
-            "kx",
-            "ky",
-            "axial",
-            "tilt",
-            "tilt_x",
-            "tilt_y",
-            "damping",
-            "cx",
-            "cy",
-            "axial_damping",
-            "tilt_damping",
+            "radial [N_per_m]",
+            "kx [N_per_m]",
+            "ky [N_per_m]",
+            "axial [N_per_m]",
+            "tilt [Nm_per_rad]",
+            "tilt_x [Nm_per_rad]",
+            "tilt_y [Nm_per_rad]",
+            "damping [Ns_per_m]",
+            "cx [Ns_per_m]",
+            "cy [Ns_per_m]",
+            "axial_damping [Ns_per_m]",
+            "tilt_damping [Nm*s/rad]",
         ],
     )?;
     Ok(BearingSpec {
@@ -207,8 +208,9 @@ fn bearing_from(shaft: &str, position: f64, map: &Map, index: usize) -> RResult<
     })
 }
 
-fn n(v: &Dynamic, what: &str) -> RResult<f64> {
-    super::args::num(v, what)
+/// An axial position on a shaft (a length, e.g. `40*mm`), in m.
+fn at_of(v: &Dynamic, what: &str) -> RResult<f64> {
+    qnum(v, what, "mm")
 }
 
 /// Register the gearbox type and its building methods.
@@ -227,7 +229,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
 /// `shaft(#{ … })`, `gearbox()`, and adding shafts, gears, masses, bearings and meshes.
 fn register_building(engine: &mut Engine) {
     def(engine, "shaft", &["opts: map", "shaft"],
-        "A shaft along z: #{ name, length (m), diameter (m), bore (m) | sections: [#{ length, diameter, bore }], material (default steel), element_length (m, default 5 mm) }.",
+        "A shaft along z: #{ name, length (a length, e.g. 120*mm), diameter (length), bore (length) | sections: [#{ length, diameter, bore }], material (default steel), element_length (length, default 5 mm) }.",
         |m: Map| shaft_from(&m));
     def(
         engine,
@@ -248,33 +250,33 @@ fn register_building(engine: &mut Engine) {
             Ok(())
         },
     );
-    def(engine, "mount", &["box: &mut gearbox", "gear: gear", "shaft: string", "at: number", "()"],
-        "Mount a gear (a rigid disk with the blank's mass and inertias) with its mid-face at axial position `at` (m) on a shaft. The bore must fit the shaft (within 1 %; a larger bore needs a `hub_radius`), and the shaft radius becomes the gear's hub radius unless it has one (THEORY §A.10).",
+    def(engine, "mount", &["box: &mut gearbox", "gear: gear", "shaft: string", "at: quantity (mm)", "()"],
+        "Mount a gear (a rigid disk with the blank's mass and inertias) with its mid-face at axial position `at` (a length, e.g. 40*mm) on a shaft. The bore must fit the shaft (within 1 %; a larger bore needs a `hub_radius`), and the shaft radius becomes the gear's hub radius unless it has one (THEORY §A.10).",
         |nc: NativeCallContext, b: &mut Gearbox, g: Gear, shaft: &str, pos: Dynamic| -> RResult<()> {
-            b.mount(&g, shaft, n(&pos, "mount: at")?).map_err(engine_err)?;
+            b.mount(&g, shaft, at_of(&pos, "mount: at")?).map_err(engine_err)?;
             b.note(&nc, &g.spec.name);
             Ok(())
         });
-    def(engine, "mass", &["box: &mut gearbox", "shaft: string", "at: number", "opts: map", "()"],
-        "A point mass with inertias (coupling, rotor) at `at` (m) on a shaft: #{ name, mass (kg), ip (kg·m², polar), id (kg·m², diametral) }.",
+    def(engine, "mass", &["box: &mut gearbox", "shaft: string", "at: quantity (mm)", "opts: map", "()"],
+        "A point mass with inertias (coupling, rotor) at `at` (a length) on a shaft: #{ name, mass (e.g. 2*kg), ip (polar, e.g. 0.01*kg*m**2), id (diametral, kg·m²) }.",
         |nc: NativeCallContext, b: &mut Gearbox, shaft: &str, pos: Dynamic, m: Map| -> RResult<()> {
-            let o = Opts::new("mass", &m, &["name", "mass", "ip", "id"])?;
+            let o = Opts::new("mass", &m, &["name", "mass [kg]", "ip [kg*m**2]", "id [kg*m**2]"])?;
             let name = o.str("name")?.unwrap_or_else(|| format!("M{}", b.spec.masses.len() + 1));
             b.note(&nc, &name);
-            b.add_mass(PointMass { name, shaft: shaft.into(), position: n(&pos, "mass: at")?, mass: o.f64_or("mass", 0.0)?, polar_inertia: o.f64_or("ip", 0.0)?, diametral_inertia: o.f64_or("id", 0.0)? });
+            b.add_mass(PointMass { name, shaft: shaft.into(), position: at_of(&pos, "mass: at")?, mass: o.f64_or("mass", 0.0)?, polar_inertia: o.f64_or("ip", 0.0)?, diametral_inertia: o.f64_or("id", 0.0)? });
             Ok(())
         });
-    def(engine, "bearing", &["box: &mut gearbox", "shaft: string", "at: number", "opts: map", "()"],
-        "A bearing to ground at `at` (m) on a shaft: #{ name, radial (N/m), kx, ky, axial (N/m), tilt (N·m/rad), tilt_x, tilt_y, damping (N·s/m radial), cx, cy, axial_damping, tilt_damping }.",
+    def(engine, "bearing", &["box: &mut gearbox", "shaft: string", "at: quantity (mm)", "opts: map", "()"],
+        "A bearing to ground at `at` (a length) on a shaft: #{ name, radial (stiffness, e.g. 5e8*N_per_m), kx, ky, axial (N/m), tilt (e.g. 1e5*Nm_per_rad), tilt_x, tilt_y, damping (radial, e.g. 500*Ns_per_m), cx, cy, axial_damping (N·s/m), tilt_damping (N·m·s/rad, e.g. 1*Nm*s/rad) }.",
         |nc: NativeCallContext, b: &mut Gearbox, shaft: &str, pos: Dynamic, m: Map| -> RResult<()> {
-            let bs = bearing_from(shaft, n(&pos, "bearing: at")?, &m, b.spec.bearings.len())?;
+            let bs = bearing_from(shaft, at_of(&pos, "bearing: at")?, &m, b.spec.bearings.len())?;
             b.note(&nc, &bs.name);
             b.add_bearing(bs);
             Ok(())
         });
     for (params, doc) in [
         (&["box: &mut gearbox", "pair: mesh", "()"][..], "Connect a mounted pinion and wheel; the wheel's shaft is placed at the centre distance along +x, the mean mesh stiffness comes from an LTCA at the input torque."),
-        (&["box: &mut gearbox", "pair: mesh", "opts: map", "()"][..], "Connect a pair with #{ psi (line-of-centres angle, rad), stiffness (transverse mean mesh stiffness N/m, or an STE), damping (N·s/m along the normal), name }."),
+        (&["box: &mut gearbox", "pair: mesh", "opts: map", "()"][..], "Connect a pair with #{ psi (line-of-centres angle, e.g. 90*deg), stiffness (transverse mean mesh stiffness, e.g. 3e8*N_per_m, or an STE), damping (along the normal, e.g. 1000*Ns_per_m), name }."),
     ] {
         if params.len() == 3 {
             def(engine, "connect", params, doc, |nc: NativeCallContext, b: &mut Gearbox, p: Pair| connect(&nc, b, p, &Map::new()));
@@ -286,44 +288,51 @@ fn register_building(engine: &mut Engine) {
 
 /// Torques, brakes, loads and damping of a gearbox.
 fn register_loads(engine: &mut Engine) {
-    def(engine, "torque", &["box: &mut gearbox", "shaft: string", "at: number", "torque: number", "()"],
-        "An input torque about +z (N·m) at `at` (m) on a shaft; its shaft is the input (turning about +z for a positive torque).",
+    def(engine, "torque", &["box: &mut gearbox", "shaft: string", "at: quantity (mm)", "torque: quantity (Nm)", "()"],
+        "An input torque about +z (e.g. 100*Nm) at `at` (a length) on a shaft; its shaft is the input (turning about +z for a positive torque).",
         |b: &mut Gearbox, shaft: &str, pos: Dynamic, t: Dynamic| -> RResult<()> {
-            b.add_torque(shaft, n(&pos, "torque: at")?, n(&t, "torque: torque")?);
+            b.add_torque(shaft, at_of(&pos, "torque: at")?, qnum(&t, "torque: torque", "Nm")?);
             Ok(())
         });
     def(
         engine,
         "brake",
-        &["box: &mut gearbox", "shaft: string", "at: number", "()"],
-        "A rigid torsional brake (θz held) at `at` (m) on a shaft: it reacts the torque.",
+        &[
+            "box: &mut gearbox",
+            "shaft: string",
+            "at: quantity (mm)",
+            "()",
+        ],
+        "A rigid torsional brake (θz held) at `at` (a length) on a shaft: it reacts the torque.",
         |b: &mut Gearbox, shaft: &str, pos: Dynamic| -> RResult<()> {
-            b.add_brake(BrakeSpec::rigid(shaft, n(&pos, "brake: at")?));
+            b.add_brake(BrakeSpec::rigid(shaft, at_of(&pos, "brake: at")?));
             Ok(())
         },
     );
-    def(engine, "brake", &["box: &mut gearbox", "shaft: string", "at: number", "opts: map", "()"],
-        "A torsional brake with #{ stiffness (N·m/rad; rigid if absent), damping (N·m·s/rad) } at `at` (m) on a shaft.",
+    def(engine, "brake", &["box: &mut gearbox", "shaft: string", "at: quantity (mm)", "opts: map", "()"],
+        "A torsional brake with #{ stiffness (torsional, e.g. 1e4*Nm_per_rad; rigid if absent), damping (N·m·s/rad, e.g. 2*Nm*s/rad) } at `at` (a length) on a shaft.",
         |b: &mut Gearbox, shaft: &str, pos: Dynamic, m: Map| -> RResult<()> {
-            let o = Opts::new("brake", &m, &["stiffness", "damping"])?;
-            b.add_brake(BrakeSpec { shaft: shaft.into(), position: n(&pos, "brake: at")?, stiffness: o.f64("stiffness")?, damping: o.f64_or("damping", 0.0)? });
+            let o = Opts::new("brake", &m, &["stiffness [Nm_per_rad]", "damping [Nm*s/rad]"])?;
+            b.add_brake(BrakeSpec { shaft: shaft.into(), position: at_of(&pos, "brake: at")?, stiffness: o.f64("stiffness")?, damping: o.f64_or("damping", 0.0)? });
             Ok(())
         });
-    def(engine, "load", &["box: &mut gearbox", "shaft: string", "at: number", "opts: map", "()"],
-        "A load inertia #{ inertia (kg·m²), torque (N·m, opposing the driven rotation) } at `at` (m) on a shaft (the train may then roll freely).",
+    def(engine, "load", &["box: &mut gearbox", "shaft: string", "at: quantity (mm)", "opts: map", "()"],
+        "A load inertia #{ inertia (e.g. 0.05*kg*m**2), torque (e.g. 80*Nm, opposing the driven rotation) } at `at` (a length) on a shaft (the train may then roll freely).",
         |b: &mut Gearbox, shaft: &str, pos: Dynamic, m: Map| -> RResult<()> {
-            let o = Opts::new("load", &m, &["inertia", "torque"])?;
-            b.add_load(LoadInertia { shaft: shaft.into(), position: n(&pos, "load: at")?, inertia: o.req_f64("inertia")?, torque: o.f64_or("torque", 0.0)? });
+            let o = Opts::new("load", &m, &["inertia [kg*m**2]", "torque [Nm]"])?;
+            b.add_load(LoadInertia { shaft: shaft.into(), position: at_of(&pos, "load: at")?, inertia: o.req_f64("inertia")?, torque: o.f64_or("torque", 0.0)? });
             Ok(())
         });
     def(engine, "damping", &["box: &mut gearbox", "opts: map", "()"],
-        "Structural damping: #{ rayleigh: [α (1/s), β (s)] } (C = αM + βK) or #{ ratio: ζ } (modal, every mode).",
+        "Structural damping: #{ rayleigh: [α (1/s, e.g. 5/s), β (s, e.g. 1e-5*s)] } (C = αM + βK) or #{ ratio: ζ } (modal, every mode).",
         |b: &mut Gearbox, m: Map| -> RResult<()> {
             let o = Opts::new("damping", &m, &["rayleigh", "ratio"])?;
             let damping = match (o.get("rayleigh"), o.f64("ratio")?) {
                 (Some(r), None) => {
-                    let ab = super::args::floats(r, "damping: rayleigh")?;
-                    let [alpha, beta] = ab[..] else { return fail("damping: `rayleigh` must be [α (1/s), β (s)]") };
+                    let ab = r.read_lock::<Array>().map(|a| a.clone()).unwrap_or_default();
+                    let [a, b] = &ab[..] else { return fail("damping: `rayleigh` must be [α, β], α a rate (e.g. 5/s) and β a time (e.g. 1e-5*s)") };
+                    let alpha = qnum(a, "damping: rayleigh[0] (α)", "s**-1")?;
+                    let beta = qnum(b, "damping: rayleigh[1] (β)", "s")?;
                     DampingSpec::Rayleigh { alpha, beta }
                 }
                 (None, Some(ratio)) => DampingSpec::Modal { ratio },
@@ -355,9 +364,9 @@ fn register_files(engine: &mut Engine, ctx: &Ctx) {
             model::Gearbox::from_spec(spec).map(Gearbox).map_err(engine_err)
         });
     def(engine, "ball_bearing", &["opts: map", "map"],
-        "Radial stiffness of a radial ball bearing at its operating load, as bearing options: #{ balls, ball_diameter, pitch_diameter, inner_groove_radius, outer_groove_radius (m), contact_angle (rad, default 0), load (radial N, required), material (default steel), name } → #{ radial (N/m) } (Stribeck load share and Hertz contact; see std/bearings).",
+        "Radial stiffness of a radial ball bearing at its operating load, as bearing options: #{ balls, ball_diameter, pitch_diameter, inner_groove_radius, outer_groove_radius (lengths, e.g. 7.9*mm), contact_angle (an angle, default 0*deg), load (radial force, e.g. 2*kN, required), material (default steel), name } → #{ radial (a stiffness, N/m) } (Stribeck load share and Hertz contact; see std/bearings).",
         |m: Map| -> RResult<Map> {
-            let o = Opts::new("ball_bearing", &m, &["name", "balls", "ball_diameter", "pitch_diameter", "inner_groove_radius", "outer_groove_radius", "contact_angle", "load", "material"])?;
+            let o = Opts::new("ball_bearing", &m, &["name", "balls", "ball_diameter [mm]", "pitch_diameter [mm]", "inner_groove_radius [mm]", "outer_groove_radius [mm]", "contact_angle [deg]", "load [N]", "material"])?;
             let mat = match o.get("material") {
                 Some(v) => super::api_gear::material(v, "ball_bearing")?,
                 None => Material::steel(),
@@ -379,18 +388,27 @@ fn register_files(engine: &mut Engine, ctx: &Ctx) {
             };
             let k = b.radial_stiffness(o.req_f64("load")?).map_err(engine_err)?;
             let mut out = Map::new();
-            out.insert("radial".into(), Dynamic::from_float(k));
+            out.insert("radial".into(), qv(k, "N/m"));
             Ok(out)
         });
 }
 
 fn connect(nc: &NativeCallContext, b: &mut Gearbox, p: Pair, m: &Map) -> RResult<()> {
-    let o = Opts::new("connect", m, &["psi", "stiffness", "damping", "name"])?;
+    let o = Opts::new(
+        "connect",
+        m,
+        &[
+            "psi [deg]",
+            "stiffness [N_per_m]",
+            "damping [Ns_per_m]",
+            "name",
+        ],
+    )?;
     let stiffness = match o.get("stiffness") {
         None => PairStiffness::Ltca,
         Some(v) => match v.read_lock::<super::api_ste::Ste>() {
             Some(s) => PairStiffness::Transverse(s.result.k_mean()),
-            None => PairStiffness::Transverse(n(v, "connect: stiffness")?),
+            None => PairStiffness::Transverse(qnum(v, &o.what("stiffness"), o.unit("stiffness"))?),
         },
     };
     let opts = ConnectOptions {
@@ -417,4 +435,128 @@ fn unknown_field_hint(msg: &str) -> String {
     super::args::suggest(word, names.iter().copied())
         .map(|s| format!(" (did you mean `{s}`?)"))
         .unwrap_or_default()
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::quantity::{Dim, Quantity};
+    use crate::script::quantity_ops::unit_dim;
+    use rhai::{Dynamic, Map};
+    use std::sync::Arc;
+
+    /// Evaluate `src` with the session engine (prelude units, every binding).
+    fn eval(src: &str) -> Result<Dynamic, String> {
+        let dir = std::env::temp_dir();
+        let ctx = Arc::new(crate::script::Context::new(&dir, &dir));
+        let engine = crate::script::engine(&ctx);
+        engine.eval::<Dynamic>(src).map_err(|e| e.to_string())
+    }
+
+    fn q(m: &Map, key: &str) -> Quantity {
+        m[key]
+            .clone()
+            .try_cast::<Quantity>()
+            .unwrap_or_else(|| panic!("`{key}` is not a quantity: {}", m[key]))
+    }
+
+    #[test]
+    fn declared_units_of_the_gearbox_tables_are_table_units() {
+        // The less common declarations of these bindings: the torsional damping of brakes,
+        // bearings and the paper gearbox's coupling (N·m·s/rad, the radian dropped next to a
+        // length, quantity.rs's angle rule) and the Rayleigh α (1/s).
+        assert_eq!(unit_dim("Nm*s/rad"), Dim([2, 1, -1, 0, 0]));
+        assert_eq!(unit_dim("s**-1"), Dim::FREQUENCY);
+        assert_eq!(unit_dim("kg*m**2"), Dim::INERTIA);
+        assert_eq!(unit_dim("Nm_per_rad"), Dim::TORQUE);
+        assert_eq!(unit_dim("N*m"), Dim::TORQUE);
+        assert_eq!(unit_dim("N/m"), Dim::STIFFNESS);
+    }
+
+    #[test]
+    fn gearbox_results_are_quantities_in_equilibrium() {
+        // The paper gearbox (pinion on the input shaft, brake at the output's end) at 100 N·m:
+        // torque balance of the input shaft about its axis is F·r_b1·cos β_b = T (the bearings
+        // carry no torque), and of the output shaft the brake reacts T·z2/z1 (r_b2/r_b1 =
+        // z2/z1). Both hold to the linear solve's roundoff; 1e-6 leaves room for the
+        // conditioning of the bearing-to-shaft stiffness ratio and still fails for a unit slip
+        // (a factor 1e3) or a wrong radius.
+        let src = r#"
+            let p = paper_pair(50*um);
+            let b = paper_gearbox(p, 100*Nm, #{ span: 120*mm, k_radial: 5e8*N_per_m, drive_inertia: 0*kg*m**2 });
+            let s = b.static();
+            let m = b.modes(3);
+            let fl = b.face_load(p, #{ slices: 5, crowning: 5*um });
+            #{ force: s.mesh_force(p), misalignment: s.misalignment(p), f0: m.frequencies[0],
+               f0_text: `${m.frequencies[0]}`, ip: b.polar_inertia("input"), fx: s.reactions[0].fx,
+               brake: s.brake_torques[0], centroid: fl.centroid, moment: fl.moment, tilt: fl.tilt,
+               rb: p.pinion.base_radius, beta_b: p.base_helix_angle, width: p.face_width }
+        "#;
+        let m = eval(src).unwrap().cast::<Map>();
+        let force = q(&m, "force");
+        assert_eq!(force.dim, Dim::FORCE);
+        let (rb, beta_b) = (q(&m, "rb"), q(&m, "beta_b"));
+        assert_eq!((rb.dim, beta_b.dim), (Dim::LENGTH, Dim::ANGLE));
+        let t1 = force.value * rb.value * beta_b.value.cos();
+        assert!((t1 / 100.0 - 1.0).abs() < 1e-6, "pinion torque {t1} N·m");
+        let brake = q(&m, "brake");
+        assert_eq!(brake.dim, Dim::TORQUE);
+        let t2 = 100.0 * 53.0 / 28.0;
+        assert!(
+            (brake.value.abs() / t2 - 1.0).abs() < 1e-6,
+            "brake {brake} vs {t2} N·m"
+        );
+        for (key, dim) in [
+            ("misalignment", Dim::LENGTH),
+            ("ip", Dim::INERTIA),
+            ("fx", Dim::FORCE),
+            ("moment", Dim::TORQUE),
+            ("tilt", Dim::ANGLE),
+        ] {
+            assert_eq!(q(&m, key).dim, dim, "{key}");
+        }
+        let f0 = q(&m, "f0");
+        assert!(
+            f0.dim == Dim::FREQUENCY && f0.cyclic && f0.value > 0.0,
+            "{f0}"
+        );
+        let text = m["f0_text"].clone().into_string().unwrap();
+        assert!(text.ends_with("Hz"), "{text}");
+        // The load centroid lies on the face, measured from its low-z end.
+        let (c, w) = (q(&m, "centroid"), q(&m, "width"));
+        assert!(
+            c.dim == Dim::LENGTH && c.value > 0.0 && c.value < w.value,
+            "{c} on {w}"
+        );
+    }
+
+    #[test]
+    fn a_unit_slip_in_a_gearbox_names_the_argument_and_the_fix() {
+        let pre = "let p = paper_pair(50*um); let b = gearbox(); b.add(shaft(#{ name: \"s\", length: 120*mm, diameter: 20*mm }));";
+        let cases: &[(&str, &[&str])] = &[
+            ("paper_pair(50e-6)", &["paper_pair: `backlash`", "length", "*um`"]),
+            ("shaft(#{ length: 0.12, diameter: 20*mm })", &["shaft: `length`", "*mm`"]),
+            ("b.bearing(\"s\", 40*mm, #{ radial: 5e8*N })", &["bearing: `radial`", "expects"]),
+            ("b.bearing(\"s\", 0.04, #{ radial: 5e8*N_per_m })", &["bearing: `at`", "*mm`"]),
+            ("b.torque(\"s\", 40*mm, 100)", &["torque: `torque`", "*Nm`"]),
+            ("b.brake(\"s\", 0*mm, #{ damping: 2*Nm })", &["brake: `damping`", "expects"]),
+            ("b.load(\"s\", 0*mm, #{ inertia: 0.01 })", &["load: `inertia`", "*kg*m**2`"]),
+            ("b.damping(#{ rayleigh: [5, 1e-5*s] })", &["rayleigh[0]", "s**-1`"]),
+            ("b.damping(#{ rayleigh: [5/s, 1e-5] })", &["rayleigh[1]", "*s`"]),
+            ("b.connect(p, #{ psi: 1.57 })", &["connect: `psi`", "*deg`"]),
+            ("ball_bearing(#{ balls: 8, ball_diameter: 7.9*mm, pitch_diameter: 39*mm, inner_groove_radius: 4.1*mm, outer_groove_radius: 4.2*mm, load: 2000 })", &["ball_bearing: `load`", "*N`"]),
+            ("paper_gearbox(p, 100, #{})", &["paper_gearbox: `torque`", "*Nm`"]),
+            ("paper_gearbox(p, 100*Nm, #{ k_radial: 5e8 })", &["paper_gearbox: `k_radial`", "*N_per_m`"]),
+            ("paper_gearbox(p, 100*Nm, #{ shaft_modulus: -1*GPa })", &["> 0 GPa", "-1 GPa"]),
+        ];
+        for (src, want) in cases {
+            let e = eval(&format!("{pre} {src}")).expect_err(src);
+            for w in *want {
+                assert!(e.contains(w), "{src}: `{w}` not in: {e}");
+            }
+        }
+        // The same calls with units pass.
+        let ok = format!("{pre} b.bearing(\"s\", 40*mm, #{{ radial: 5e8*N_per_m, tilt_damping: 1*Nm*s/rad }}); b.damping(#{{ rayleigh: [5/s, 1e-5*s] }}); b.brake(\"s\", 0*mm, #{{ stiffness: 1e4*Nm_per_rad, damping: 2*Nm*s/rad }}); ball_bearing(#{{ balls: 8, ball_diameter: 7.9*mm, pitch_diameter: 39*mm, inner_groove_radius: 4.1*mm, outer_groove_radius: 4.2*mm, load: 2*kN }}).radial");
+        let k = eval(&ok).unwrap().try_cast::<Quantity>().expect("radial");
+        assert_eq!(k.dim, Dim::STIFFNESS);
+    }
 }

@@ -3,6 +3,7 @@
 
 use super::api_box::Gearbox;
 use super::args::{count, engine_err, fail, Opts, RResult};
+use super::quantity_ops::qv;
 use super::{def, getter};
 use crate::fe::System;
 use crate::geometry::Pair;
@@ -236,7 +237,7 @@ pub fn register(engine: &mut Engine) {
 /// `box.modes(n, #{ law, stiffness, torque })` (module of the stiffness: `api_dyn_opts::modal_stiffness`).
 fn modes_with(b: &mut Gearbox, n: Dynamic, opts: &Map) -> RResult<Modes> {
     let n = count(&n, "modes: n", 1)?;
-    let o = Opts::new("modes", opts, &["law", "stiffness", "torque"])?;
+    let o = Opts::new("modes", opts, &["law", "stiffness", "torque [Nm]"])?;
     let sys = b.system()?;
     let (sys, note) = super::api_dyn_opts::modal_stiffness(b, sys, &o, "modes")?;
     if n > sys.n_dof {
@@ -252,11 +253,11 @@ fn modes_with(b: &mut Gearbox, n: Dynamic, opts: &Map) -> RResult<Modes> {
 
 /// `box.modes(n)` and the modes' properties, energy shares, shapes and plot.
 fn register_modes(engine: &mut Engine) {
-    def(engine, "polar_inertia", &["box: &mut gearbox", "shaft: string", "number"],
+    def(engine, "polar_inertia", &["box: &mut gearbox", "shaft: string", "quantity (kg*m**2)"],
         "Polar inertia (kg·m²) of everything on `shaft`: the shaft itself, its gear blanks, point masses and load inertias (the rigid rotor a 1D model lumps, THEORY §I.1).",
-        |b: &mut Gearbox, shaft: &str| -> RResult<f64> {
+        |b: &mut Gearbox, shaft: &str| -> RResult<Dynamic> {
             match b.shaft_polar_inertia(shaft) {
-                Some(i) => Ok(i),
+                Some(i) => Ok(qv(i, "kg*m**2")),
                 None => {
                     let names: Vec<String> = b.spec.shafts.iter().map(|s| format!("`{}`", s.name)).collect();
                     fail(format!("polar_inertia: no shaft `{shaft}`; the gearbox has {}", names.join(", ")))
@@ -267,19 +268,19 @@ fn register_modes(engine: &mut Engine) {
         "The n lowest natural frequencies and mode shapes of the assembled gearbox (the connect mesh stiffness; box.modes(n, #{ law: \"tangent\", stiffness, torque }) for the tangent at the operating torque), each named by its largest strain-energy share.",
         |b: &mut Gearbox, n: Dynamic| -> RResult<Modes> { modes_with(b, n, &Map::new()) });
     def(engine, "modes", &["box: &mut gearbox", "n: int", "opts: map", "modes"],
-        "The n lowest modes with the mesh stiffness of #{ law: \"connect\" (default: the connect stiffness) | \"tangent\" (the mean tangent dF/dδ of `stiffness`, an STE or STE table per mesh, at the operating pinion torque; `torque`: input N·m, default the gearbox's), stiffness, torque }; the summary names the stiffness used (THEORY.md §A.9).",
+        "The n lowest modes with the mesh stiffness of #{ law: \"connect\" (default: the connect stiffness) | \"tangent\" (the mean tangent dF/dδ of `stiffness`, an STE or STE table per mesh, at the operating pinion torque; `torque`: input torque, e.g. 100*Nm, default the gearbox's), stiffness, torque }; the summary names the stiffness used (THEORY.md §A.9).",
         |b: &mut Gearbox, n: Dynamic, o: Map| -> RResult<Modes> { modes_with(b, n, &o) });
     getter(
         engine,
         "modes",
         "frequencies",
         "array",
-        "Natural frequencies, ascending (Hz).",
+        "Natural frequencies, ascending (quantities in Hz).",
         |m: &mut Modes| -> Array {
             m.results
                 .frequencies()
                 .into_iter()
-                .map(Dynamic::from_float)
+                .map(|f| qv(f, "Hz"))
                 .collect()
         },
     );
@@ -339,7 +340,12 @@ fn face_load(b: &Gearbox, p: &Pair, m: &Map) -> RResult<Map> {
     let o = Opts::new(
         "face_load",
         m,
-        &["slices", "crowning", "misalignment", "torque"],
+        &[
+            "slices",
+            "crowning [um]",
+            "misalignment [um]",
+            "torque [Nm]",
+        ],
     )?;
     let Some(faces) = super::api_dyn_opts::faces_of(&o, "face_load")? else {
         return fail(format!(
@@ -382,10 +388,10 @@ fn face_load(b: &Gearbox, p: &Pair, m: &Map) -> RResult<Map> {
     .map_err(engine_err)?;
     let mut out = Map::new();
     out.insert("load".into(), Dynamic::from(series));
-    out.insert("centroid".into(), Dynamic::from_float(f.centroid));
-    out.insert("moment".into(), Dynamic::from_float(f.moment));
-    out.insert("tilt".into(), Dynamic::from_float(f.tilt));
-    out.insert("deflection".into(), Dynamic::from_float(f.deflection));
+    out.insert("centroid".into(), qv(f.centroid, "m"));
+    out.insert("moment".into(), qv(f.moment, "N*m"));
+    out.insert("tilt".into(), qv(f.tilt, "rad"));
+    out.insert("deflection".into(), qv(f.deflection, "m"));
     out.insert("in_contact".into(), Dynamic::from_int(f.in_contact as INT));
     Ok(out)
 }
@@ -399,9 +405,9 @@ fn register_statics(engine: &mut Engine) {
         engine,
         "static",
         &["box: &mut gearbox", "opts: map", "static_solution"],
-        "Static solution with #{ torque (N·m): the input torque, scaling every load }.",
+        "Static solution with #{ torque (the input torque, e.g. 100*Nm, scaling every load) }.",
         |b: &mut Gearbox, m: Map| -> RResult<Static> {
-            let o = Opts::new("static", &m, &["torque"])?;
+            let o = Opts::new("static", &m, &["torque [Nm]"])?;
             solve_static(b, o.f64("torque")?)
         },
     );
@@ -409,19 +415,22 @@ fn register_statics(engine: &mut Engine) {
         engine,
         "face_load",
         &["box: &mut gearbox", "pair: mesh", "opts: map", "map"],
-        "Static load across the face of the mesh of `pair`, cut into slice springs tied to both gears (THEORY.md §D.6): #{ slices (1–50, required), crowning (m), misalignment (m, assembly/lead separation across the face; the shafts' own tilt is in the model), torque (N·m, input torque scaling every load) } → #{ load: series (N over face position in m from the low-z end), centroid (m), moment (N·m about the face centre), tilt (rad), deflection (m), in_contact (slices) }.",
+        "Static load across the face of the mesh of `pair`, cut into slice springs tied to both gears (THEORY.md §D.6): #{ slices (1–50, required), crowning (a length, e.g. 10*um), misalignment (a length, e.g. 15*um: assembly/lead separation across the face; the shafts' own tilt is in the model), torque (input torque, e.g. 100*Nm, scaling every load) } → #{ load: series (N over face position in m from the low-z end), centroid (length from the low-z end), moment (torque about the face centre), tilt (angle), deflection (length), in_contact (slices) }.",
         |b: &mut Gearbox, p: Pair, m: Map| -> RResult<Map> { face_load(b, &p, &m) },
     );
-    def(engine, "misalignment", &["s: &mut static_solution", "pair: mesh", "number"],
-        "Mesh misalignment f in the plane of action (m): flank separation across the face, the `misalignment` input of pair.ste.",
-        |s: &mut Static, p: Pair| -> RResult<f64> { Ok(s.results.meshes[s.gearbox.mesh_of(&p).map_err(engine_err)?].misalignment) });
+    def(engine, "misalignment", &["s: &mut static_solution", "pair: mesh", "quantity (m)"],
+        "Mesh misalignment f in the plane of action (a length): flank separation across the face, the `misalignment` input of pair.ste.",
+        |s: &mut Static, p: Pair| -> RResult<Dynamic> { Ok(qv(s.results.meshes[s.gearbox.mesh_of(&p).map_err(engine_err)?].misalignment, "m")) });
     def(
         engine,
         "mesh_force",
-        &["s: &mut static_solution", "pair: mesh", "number"],
-        "Static normal mesh force (N).",
-        |s: &mut Static, p: Pair| -> RResult<f64> {
-            Ok(s.results.meshes[s.gearbox.mesh_of(&p).map_err(engine_err)?].force)
+        &["s: &mut static_solution", "pair: mesh", "quantity (N)"],
+        "Static normal mesh force (a force, N).",
+        |s: &mut Static, p: Pair| -> RResult<Dynamic> {
+            Ok(qv(
+                s.results.meshes[s.gearbox.mesh_of(&p).map_err(engine_err)?].force,
+                "N",
+            ))
         },
     );
     def(engine, "deflection", &["s: &mut static_solution", "shaft: string", "dof: string", "series"],
@@ -442,7 +451,7 @@ fn register_static_results(engine: &mut Engine) {
         "static_solution",
         "reactions",
         "array",
-        "Bearing reactions on the shafts: [#{ name, fx, fy, fz (N), mx, my (N·m) }].",
+        "Bearing reactions on the shafts: [#{ name, fx, fy, fz (forces, N), mx, my (moments, N·m) }].",
         |s: &mut Static| -> Array {
             s.results
                 .bearings
@@ -450,8 +459,9 @@ fn register_static_results(engine: &mut Engine) {
                 .map(|b| {
                     let mut m = Map::new();
                     m.insert("name".into(), Dynamic::from(b.name.clone()));
-                    for (k, v) in ["fx", "fy", "fz", "mx", "my"].iter().zip(b.force) {
-                        m.insert((*k).into(), Dynamic::from_float(v));
+                    let keys = [("fx", "N"), ("fy", "N"), ("fz", "N"), ("mx", "N*m"), ("my", "N*m")];
+                    for ((k, unit), v) in keys.iter().zip(b.force) {
+                        m.insert((*k).into(), qv(v, unit));
                     }
                     Dynamic::from_map(m)
                 })
@@ -463,12 +473,12 @@ fn register_static_results(engine: &mut Engine) {
         "static_solution",
         "brake_torques",
         "array",
-        "Reaction torque of each brake (N·m).",
+        "Reaction torque of each brake (quantities, N·m).",
         |s: &mut Static| -> Array {
             s.results
                 .brake_torques
                 .iter()
-                .map(|t| Dynamic::from_float(*t))
+                .map(|t| qv(*t, "N*m"))
                 .collect()
         },
     );

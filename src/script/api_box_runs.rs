@@ -5,7 +5,8 @@
 //! options.
 
 use super::api_box::Gearbox;
-use super::args::{count, engine_err, fail, Opts, RResult};
+use super::args::{count, engine_err, fail, qnum, Opts, RResult};
+use super::quantity_ops::qv;
 use super::{def, Ctx};
 use crate::geometry::Pair;
 use crate::series::fmt_num;
@@ -25,19 +26,19 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
 fn register_box_ste(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "ste", &["box: &mut gearbox", "pair: mesh", "opts: map", "ste"],
-        "The STE of a connected pair with #{ shafts: \"rigid\" | \"flexible\" (misalignment from the static deflection at this torque), torque (pinion, N·m), … pair.ste options }.",
+        "The STE of a connected pair with #{ shafts: \"rigid\" | \"flexible\" (misalignment from the static deflection at this torque), torque (pinion torque, e.g. 100*Nm), … pair.ste options }.",
         move |nc: NativeCallContext, b: &mut Gearbox, p: Pair, m: Map| -> RResult<super::api_ste::Ste> {
             let mut m = m;
             let shafts = m.remove("shafts").map(|v| v.to_string()).unwrap_or_else(|| "flexible".into());
             let torque = match m.get("torque") {
-                Some(t) => super::args::num(t, "ste: torque")?,
-                None => return fail("ste: option `torque` (pinion torque, N·m) is required"),
+                Some(t) => qnum(t, "ste: torque", "Nm")?,
+                None => return fail("ste: option `torque` (pinion torque, e.g. 100*Nm) is required"),
             };
             if shafts == "flexible" {
                 let sys = b.system()?;
                 let mesh = b.mesh_of(&p).map_err(engine_err)?;
                 let f = b.flexible_misalignment(&sys, mesh, torque).map_err(engine_err)?;
-                m.insert("misalignment".into(), Dynamic::from_float(f));
+                m.insert("misalignment".into(), qv(f, "m"));
                 if !m.contains_key("label") {
                     m.insert("label".into(), Dynamic::from(format!("flexible shafts, misalignment {} µm", fmt_num(f / 1e-6))));
                 }
@@ -54,7 +55,7 @@ fn register_box_ste(engine: &mut Engine, ctx: &Ctx) {
 /// each take the misalignment of their own torque (flexible shafts), for the FDF law.
 fn register_box_ste_table(engine: &mut Engine) {
     def(engine, "ste_table", &["box: &mut gearbox", "pair: mesh", "opts: map", "ste_table"],
-        "STE and stiffness tables of a connected pair over #{ torques: [N·m, ascending, > 0], shafts: \"flexible\" (default) | \"rigid\", torque (N·m: with flexible shafts every row takes the misalignment at this operating torque; without it each row takes its own, which makes the STE proportional to the load), … pair.ste options }: the force–deflection law of the mounted pair (law: \"fdf\").",
+        "STE and stiffness tables of a connected pair over #{ torques: [torques, ascending, > 0, e.g. [25*Nm, 50*Nm, 100*Nm]], shafts: \"flexible\" (default) | \"rigid\", torque (a torque, e.g. 100*Nm: with flexible shafts every row takes the misalignment at this operating torque; without it each row takes its own, which makes the STE proportional to the load), … pair.ste options }: the force–deflection law of the mounted pair (law: \"fdf\").",
         move |b: &mut Gearbox, p: Pair, m: Map| -> RResult<super::api_ste::SteTab> {
             let mut m = m;
             let shafts = match m.remove("shafts").map(|v| v.to_string()).as_deref() {
@@ -62,10 +63,10 @@ fn register_box_ste_table(engine: &mut Engine) {
                 Some("rigid") => crate::model::ShaftModel::Rigid,
                 Some(s) => return fail(format!("ste_table: shafts \"{s}\" is unknown; use \"rigid\" or \"flexible\"")),
             };
-            let hold = m.remove("torque").map(|t| super::args::num(&t, "ste_table: torque")).transpose()?;
+            let hold = m.remove("torque").map(|t| qnum(&t, "ste_table: torque", "Nm")).transpose()?;
             let (opts, _, torques) = super::api_ste::ste_options(&m)?;
             let Some(torques) = torques else {
-                return fail("ste_table: option `torques` (array of N·m, ascending, > 0) is required");
+                return fail("ste_table: option `torques` (array of torques, ascending, > 0, e.g. [25*Nm, 50*Nm, 100*Nm]) is required");
             };
             let mesh = b.mesh_of(&p).map_err(engine_err)?;
             let (table, f) = b.ste_table(mesh, shafts, &torques, &opts, hold).map_err(engine_err)?;
@@ -101,15 +102,15 @@ fn register_box_oned(engine: &mut Engine, ctx: &Ctx) {
             }
             let (i1, i2) = b.mesh_inertias(first.mesh);
             if let (false, Some(i1)) = (model_opts.contains_key("inertia1"), i1) {
-                model_opts.insert("inertia1".into(), Dynamic::from_float(i1));
+                model_opts.insert("inertia1".into(), qv(i1, "kg*m**2"));
             }
             if let (false, Some(i2)) = (model_opts.contains_key("inertia2"), i2) {
-                model_opts.insert("inertia2".into(), Dynamic::from_float(i2));
+                model_opts.insert("inertia2".into(), qv(i2, "kg*m**2"));
             }
             if !model_opts.contains_key("torque") {
                 let t = b.input_torque();
                 if t != 0.0 {
-                    model_opts.insert("torque".into(), Dynamic::from_float(t));
+                    model_opts.insert("torque".into(), qv(t, "N*m"));
                 }
             }
             let model = super::api_oned::model_of(&first.pair, &model_opts)?;
@@ -120,15 +121,14 @@ fn register_box_oned(engine: &mut Engine, ctx: &Ctx) {
 /// `box.campbell(#{ … })`: the Campbell diagram against the input-shaft speed.
 fn register_box_campbell(engine: &mut Engine) {
     def(engine, "campbell", &["box: &mut gearbox", "opts: map", "campbell"],
-        "Campbell diagram of the gearbox against the input-shaft speed: #{ speeds: [from, to] (rad/s), modes (default 10), points (default 60), mesh_harmonics (default 2), shaft_harmonics (default 1), gyroscopic (default false), f_max (Hz), title, law: \"connect\" (default) | \"tangent\" with stiffness (STE or STE table per mesh) and torque (input N·m) as box.modes(n, opts) }; mesh-order and shaft-order lines, crossings marked; the default title names the mesh stiffness used.",
+        "Campbell diagram of the gearbox against the input-shaft speed: #{ speeds: [from, to] (rotation speeds, e.g. [0*rpm, 6000*rpm]), modes (default 10), points (default 60), mesh_harmonics (default 2), shaft_harmonics (default 1), gyroscopic (default false), f_max (a frequency, e.g. 5000*Hz), title, law: \"connect\" (default) | \"tangent\" with stiffness (STE or STE table per mesh) and torque (input torque, e.g. 100*Nm) as box.modes(n, opts) }; mesh-order and shaft-order lines, crossings marked; the default title names the mesh stiffness used.",
         |b: &mut Gearbox, m: Map| -> RResult<super::api_report::Campbell> {
-            let o = Opts::new("campbell", &m, &["speeds", "modes", "points", "mesh_harmonics", "shaft_harmonics", "gyroscopic", "f_max", "title", "width", "height", "law", "stiffness", "torque"])?;
-            let Some(sp) = o.get("speeds") else {
-                return fail("campbell: option `speeds: [from, to]` (input-shaft speeds, rad/s) is required");
+            let o = Opts::new("campbell", &m, &["speeds [rpm]", "modes", "points", "mesh_harmonics", "shaft_harmonics", "gyroscopic", "f_max [Hz]", "title", "width", "height", "law", "stiffness", "torque [Nm]"])?;
+            let Some(sp) = o.floats("speeds")? else {
+                return fail("campbell: option `speeds: [from, to]` (input-shaft speeds, e.g. [0*rpm, 6000*rpm]) is required");
             };
-            let sp = super::args::floats(sp, "campbell: speeds")?;
             let (Some(&w0), Some(&w1)) = (sp.first(), sp.last()) else {
-                return fail("campbell: `speeds` must be [from, to] in rad/s");
+                return fail("campbell: `speeds` must be [from, to], e.g. [0*rpm, 6000*rpm]");
             };
             let sys = b.system()?;
             let (sys, note) = super::api_dyn_opts::modal_stiffness(b, sys, &o, "campbell")?;
@@ -148,11 +148,11 @@ fn register_box_campbell(engine: &mut Engine) {
             // One rendering and crossing path for every Campbell diagram: hand the data to `campbell(#{…})`.
             let labels = c.legend_labels(&modal, fmt_num);
             let mut map = Map::new();
-            let arr = |v: &[f64]| -> Dynamic { Dynamic::from_array(v.iter().map(|x| Dynamic::from_float(*x)).collect()) };
-            map.insert("speeds".into(), arr(&c.speeds));
-            map.insert("frequencies".into(), Dynamic::from_array(c.frequencies.iter().map(|f| arr(f)).collect()));
+            let arr = |v: &[f64], unit: &str| -> Dynamic { Dynamic::from_array(v.iter().map(|x| qv(*x, unit)).collect()) };
+            map.insert("speeds".into(), arr(&c.speeds, "rad/s"));
+            map.insert("frequencies".into(), Dynamic::from_array(c.frequencies.iter().map(|f| arr(f, "Hz")).collect()));
             map.insert("labels".into(), Dynamic::from_array(labels.into_iter().map(Dynamic::from).collect()));
-            map.insert("orders".into(), arr(&c.distinct_orders()));
+            map.insert("orders".into(), arr(&c.distinct_orders(), ""));
             for k in ["f_max", "title", "width", "height"] {
                 if let Some(v) = o.get(k) {
                     map.insert(k.into(), v.clone());

@@ -5,13 +5,13 @@ use super::api_box::Gearbox;
 use super::api_dyn_opts::{dof, params_of};
 use super::api_oned::OnedRun;
 use super::api_series::Row;
-use super::args::{count, engine_err, fail, num, RResult};
-use super::{def, getter, run_control, Ctx};
+use super::args::{count, engine_err, fail, qnum, RResult};
+use super::quantity_ops::qv;
+use super::{def, getter, qgetters, run_control, Ctx, QRow};
 use crate::series::{fmt_num, Series};
 use crate::solve::dynamics::probes::{MeshQuantity, MotionKind, Probe, SectionComponent};
 use crate::solve::dynamics::{self, DynamicsResults, Reduction};
 use crate::sweep::SpeedProfile;
-use crate::units::RPM;
 use rhai::{Array, Dynamic, Engine, Map, NativeCallContext, INT};
 use std::sync::Arc;
 
@@ -139,7 +139,7 @@ fn register_simulate(engine: &mut Engine, ctx: &Ctx) {
         |n: Dynamic| -> RResult<Reduction> { Ok(Reduction::Modes(count(&n, "modes: n", 1)?)) });
     for (params, doc) in [
         (&["box: &mut gearbox", "sweep: sweep", "dynamics_results"][..], "Integrate the 3D gearbox through a speed sweep (Newmark average acceleration, rank-one mesh updates, exact backlash solve; 32 steps per mesh period at the top speed)."),
-        (&["box: &mut gearbox", "sweep: sweep", "opts: map", "dynamics_results"][..], "Integrate the 3D gearbox with #{ stiffness (STE, table, N/m, or one per mesh), steps_per_mesh, damping_ratio (modal ζ), mesh_damping_ratio | mesh_damping (N·s/m), torque (N·m or profile), probes: [#{ mesh, quantity } | #{ shaft, at, dof, kind } | #{ shaft, at, section } | #{ bearing, dof } | \"energy\"], every, reduction: modes(n) | cutoff: f_max (Hz), slices (1–50: the mesh cut into slice springs across the face carrying the tooth pairs' stiffness, the gear bodies' hub twist in series with all of them, THEORY.md §D.6; default 1, the single spring), crowning (m, lead crowning of both gears, with slices), misalignment (m, assembly/lead separation across the face, with slices), law: \"secant\" (default) | \"tangent\" (dF/dδ at the operating pinion torque from an STE or STE table) | \"fdf\" (the force–deflection law of an STE table over torques, box.ste_table(pair, #{ torques, torque }), along the normal, THEORY.md §A.9; one spring per mesh, the run's torques inside the rows), friction (Coulomb μ on the drive flanks of every mesh, 0–1, warned above 0.3, or #{ mu, band (sign change at the pitch point, base pitches, default 0.01) }: forces off the line of action at the contact points, THEORY.md §A.11; default none) }; mesh probe quantities: force, elastic_force, deflection, dte, stiffness, phase, contact, slice_load (#{ slice: j } or every slice, N), load_centroid (m from the low-z face end), mesh_moment (N·m), tilt (rad)."),
+        (&["box: &mut gearbox", "sweep: sweep", "opts: map", "dynamics_results"][..], "Integrate the 3D gearbox with #{ stiffness (STE, table, a stiffness e.g. 3e8*N_per_m, or one per mesh), steps_per_mesh, damping_ratio (modal ζ), mesh_damping_ratio | mesh_damping (e.g. 1000*Ns_per_m), torque (e.g. 100*Nm, or a profile), probes: [#{ mesh, quantity } | #{ shaft, at (a length, e.g. 40*mm), dof, kind } | #{ shaft, at, section } | #{ bearing, dof } | \"energy\"], every, reduction: modes(n) | cutoff: f_max (a frequency, e.g. 5000*Hz), slices (1–50: the mesh cut into slice springs across the face carrying the tooth pairs' stiffness, the gear bodies' hub twist in series with all of them, THEORY.md §D.6; default 1, the single spring), crowning (a length, e.g. 10*um: lead crowning of both gears, with slices), misalignment (a length, e.g. 15*um: assembly/lead separation across the face, with slices), law: \"secant\" (default) | \"tangent\" (dF/dδ at the operating pinion torque from an STE or STE table) | \"fdf\" (the force–deflection law of an STE table over torques, box.ste_table(pair, #{ torques, torque }), along the normal, THEORY.md §A.9; one spring per mesh, the run's torques inside the rows), friction (Coulomb μ on the drive flanks of every mesh, 0–1, warned above 0.3, or #{ mu, band (sign change at the pitch point, base pitches, default 0.01) }: forces off the line of action at the contact points, THEORY.md §A.11; default none) }; mesh probe quantities: force, elastic_force, deflection, dte, stiffness, phase, contact, slice_load (#{ slice: j } or every slice, N), load_centroid (m from the low-z face end), mesh_moment (N·m), tilt (rad)."),
     ] {
         let c = Arc::clone(ctx);
         if params.len() == 3 {
@@ -175,16 +175,14 @@ fn register_results(engine: &mut Engine) {
 /// Dynamic factor, probe names, steps, step (s), interruption, reduction and wall times.
 fn register_run_record(engine: &mut Engine) {
     #[rustfmt::skip]
-    let numbers: [Row<Run3d, f64>; 5] = [
-        ("dynamic_factor", "Dynamic factor of the first mesh (–).", |r| r.results.meshes.first().map_or(f64::NAN, |m| m.dynamic_factor)),
-        ("static_force", "Static normal force of the first mesh at the initial torque (N).", |r| r.results.meshes.first().map_or(f64::NAN, |m| m.static_force)),
-        ("step", "Time step (s).", |r| r.results.run.step),
-        ("mesh_power_loss", "Mean mesh power loss of the tooth friction over the run, all meshes (W; 0 without `friction`).", |r| r.results.mesh_power_loss),
-        ("input_power", "Mean input power T·ω of the input shaft over the run (W; computed with `friction`, else 0).", |r| r.results.input_power),
+    let numbers: [QRow<Run3d>; 5] = [
+        ("dynamic_factor", "", "Dynamic factor of the first mesh (–).", |r| r.results.meshes.first().map_or(f64::NAN, |m| m.dynamic_factor)),
+        ("static_force", "N", "Static normal force of the first mesh at the initial torque (N).", |r| r.results.meshes.first().map_or(f64::NAN, |m| m.static_force)),
+        ("step", "s", "Time step (s).", |r| r.results.run.step),
+        ("mesh_power_loss", "W", "Mean mesh power loss of the tooth friction over the run, all meshes (W; 0 without `friction`).", |r| r.results.mesh_power_loss),
+        ("input_power", "W", "Mean input power T·ω of the input shaft over the run (W; computed with `friction`, else 0).", |r| r.results.input_power),
     ];
-    for (name, doc, f) in numbers {
-        getter(engine, "dynamics_results", name, "number", doc, f);
-    }
+    qgetters(engine, "dynamics_results", &numbers);
     getter(
         engine,
         "dynamics_results",
@@ -231,7 +229,7 @@ fn register_run_record(engine: &mut Engine) {
         "dynamics_results",
         "timings",
         "map",
-        "Wall times of the run (s): setup, reduction, factorisation, stepping, probes.",
+        "Wall times of the run (quantities in s): setup, reduction, factorisation, stepping, probes.",
         |r: &mut Run3d| -> Map {
             let t = &r.results.timings;
             let mut m = Map::new();
@@ -242,7 +240,7 @@ fn register_run_record(engine: &mut Engine) {
                 ("stepping", t.stepping),
                 ("probes", t.probes),
             ] {
-                m.insert(k.into(), Dynamic::from_float(v));
+                m.insert(k.into(), qv(v, "s"));
             }
             m
         },
@@ -251,10 +249,10 @@ fn register_run_record(engine: &mut Engine) {
 
 /// `probe(shaft, at, dof)`, `probe(name)`, `torque_at(shaft, at)`, `torques()`.
 fn register_probes(engine: &mut Engine) {
-    def(engine, "probe", &["r: &mut dynamics_results", "shaft: string", "at: number", "dof: string", "series"],
-        "A recorded node displacement (m, rad) at the node nearest to `at` (m) on a shaft: dof ux, uy, uz, theta_x, theta_y, theta_z.",
+    def(engine, "probe", &["r: &mut dynamics_results", "shaft: string", "at: quantity (mm)", "dof: string", "series"],
+        "A recorded node displacement (m, rad) at the node nearest to `at` (a length, e.g. 40*mm) on a shaft: dof ux, uy, uz, theta_x, theta_y, theta_z.",
         |r: &mut Run3d, shaft: &str, at: Dynamic, d: &str| -> RResult<Series> {
-            let (at, d) = (num(&at, "probe: at")?, dof(d)?);
+            let (at, d) = (qnum(&at, "probe: at", "mm")?, dof(d)?);
             r.known_shaft(shaft)?;
             r.find(|p| matches!(p, Probe::Node { shaft: s, position, dof: pd, kind: MotionKind::Displacement } if s == shaft && (position - at).abs() < 1e-9 && *pd == d),
                    &format!("the {} displacement of `{shaft}` at {} mm", d.name(), fmt_num(at / 1e-3)))
@@ -279,10 +277,10 @@ fn register_probes(engine: &mut Engine) {
             }
         },
     );
-    def(engine, "torque_at", &["r: &mut dynamics_results", "shaft: string", "at: number", "series"],
-        "The recorded internal torque of a shaft at `at` (m) over time (N·m): the paper's dynamic torque.",
+    def(engine, "torque_at", &["r: &mut dynamics_results", "shaft: string", "at: quantity (mm)", "series"],
+        "The recorded internal torque of a shaft at `at` (a length, e.g. 40*mm) over time (N·m): the paper's dynamic torque.",
         |r: &mut Run3d, shaft: &str, at: Dynamic| -> RResult<Series> {
-            let at = num(&at, "torque_at: at")?;
+            let at = qnum(&at, "torque_at: at", "mm")?;
             r.known_shaft(shaft)?;
             r.find(|p| matches!(p, Probe::Section { shaft: s, position, component: SectionComponent::Torque } if s == shaft && (position - at).abs() < 1e-9),
                    &format!("the torque of `{shaft}` at {} mm", fmt_num(at / 1e-3)))
@@ -334,7 +332,7 @@ fn register_export(engine: &mut Engine, ctx: &Ctx) {
 /// `compare(r1, r3)`.
 fn register_compare(engine: &mut Engine) {
     def(engine, "compare", &["r1: oned_results", "r3: dynamics_results", "map"],
-        "The paper's comparison: #{ dynamic_factor_1d, dynamic_factor_3d, difference, peak_rpm_1d, peak_rpm_3d } of the first mesh.",
+        "The paper's comparison: #{ dynamic_factor_1d, dynamic_factor_3d, difference (plain numbers), peak_rpm_1d, peak_rpm_3d (input speeds of the largest dynamic factor, quantities printed in rpm; NaN when not found) } of the first mesh.",
         |r1: OnedRun, r3: Run3d| -> RResult<Map> {
             let Some(m) = r3.results.meshes.first() else { return fail("compare: the 3D run has no mesh") };
             let Some(c) = dynamics::compare_with_oned(&r1.results, &r3.results, &m.name) else {
@@ -345,8 +343,8 @@ fn register_compare(engine: &mut Engine) {
             out.insert("dynamic_factor_1d".into(), Dynamic::from_float(c.dynamic_factor_1d));
             out.insert("dynamic_factor_3d".into(), Dynamic::from_float(c.dynamic_factor_3d));
             out.insert("difference".into(), Dynamic::from_float(c.difference));
-            out.insert("peak_rpm_1d".into(), Dynamic::from_float(c.peak_speed_1d.map_or(f64::NAN, |w| w / RPM)));
-            out.insert("peak_rpm_3d".into(), Dynamic::from_float(c.peak_speed_3d.map_or(f64::NAN, |w| w / RPM)));
+            out.insert("peak_rpm_1d".into(), qv(c.peak_speed_1d.unwrap_or(f64::NAN), "rad/s"));
+            out.insert("peak_rpm_3d".into(), qv(c.peak_speed_3d.unwrap_or(f64::NAN), "rad/s"));
             Ok(out)
         });
 }

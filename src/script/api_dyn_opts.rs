@@ -53,7 +53,7 @@ fn probe_of(v: &Dynamic, i: usize, slices: usize) -> RResult<Vec<Probe>> {
         &what,
         &m,
         &[
-            "mesh", "quantity", "slice", "shaft", "at", "dof", "kind", "section", "bearing",
+            "mesh", "quantity", "slice", "shaft", "at [mm]", "dof", "kind", "section", "bearing",
         ],
     )?;
     if let Some(mesh) = o.str("mesh")? {
@@ -182,7 +182,7 @@ fn fdf_of(
 ) -> RResult<crate::stiffness::ForceDeflection> {
     let is_table = v.read_lock::<super::api_ste::SteTab>().is_some();
     let (Some(ste), Some(m), true) = (ste, b.spec.meshes.get(i), is_table) else {
-        return fail(format!("simulate: law \"fdf\" needs an STE table over 2 or more torques as the stiffness of mesh {i}, e.g. box.ste_table(pair, #{{ torques: [25, 50, 100, 200] }})"));
+        return fail(format!("simulate: law \"fdf\" needs an STE table over 2 or more torques as the stiffness of mesh {i}, e.g. box.ste_table(pair, #{{ torques: [25*Nm, 50*Nm, 100*Nm, 200*Nm] }})"));
     };
     crate::stiffness::ForceDeflection::new(ste, m.base_radius1)
         .map_err(|e| format!("simulate: mesh {i}: {e}").into())
@@ -224,7 +224,7 @@ pub fn modal_stiffness(
         }
         Some("tangent") | Some("fdf") => {
             let Some(k) = o.get("stiffness") else {
-                return fail(format!("{func}: law \"tangent\" needs `stiffness`: an STE (pair.ste(#{{ torque }})) or an STE table per mesh, e.g. box.ste_table(pair, #{{ torques: [25, 50, 100, 200], torque: 100 }})"));
+                return fail(format!("{func}: law \"tangent\" needs `stiffness`: an STE (pair.ste(#{{ torque }})) or an STE table per mesh, e.g. box.ste_table(pair, #{{ torques: [25*Nm, 50*Nm, 100*Nm, 200*Nm], torque: 100*Nm }})"));
             };
             let list: Vec<Dynamic> = match k.read_lock::<Array>() {
                 Some(a) => a.clone(),
@@ -278,15 +278,15 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
             "steps_per_mesh",
             "damping_ratio",
             "mesh_damping_ratio",
-            "mesh_damping",
+            "mesh_damping [Ns_per_m]",
             "probes",
             "every",
             "reduction",
-            "cutoff",
-            "torque",
+            "cutoff [Hz]",
+            "torque [Nm]",
             "slices",
-            "crowning",
-            "misalignment",
+            "crowning [um]",
+            "misalignment [um]",
             "law",
             "friction",
         ],
@@ -298,7 +298,7 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
         Some("tangent") if o.get("stiffness").is_some() => (true, false),
         Some("tangent") => return fail("simulate: law \"tangent\" needs `stiffness`: an STE (pair.ste(#{ torque })) or an STE table per mesh"),
         Some("fdf") if o.get("stiffness").is_some() => (false, true),
-        Some("fdf") => return fail("simulate: law \"fdf\" needs `stiffness`: an STE table over 2 or more torques per mesh, e.g. box.ste_table(pair, #{ torques: [25, 50, 100, 200] })"),
+        Some("fdf") => return fail("simulate: law \"fdf\" needs `stiffness`: an STE table over 2 or more torques per mesh, e.g. box.ste_table(pair, #{ torques: [25*Nm, 50*Nm, 100*Nm, 200*Nm] })"),
         Some(s) => return fail(format!("simulate: law \"{s}\" is unknown; use \"secant\" (eq. 4, the default), \"tangent\" (dF/dδ at the operating torque) or \"fdf\" (the force–deflection law of an STE table)")),
     };
     if let Some(k) = o.get("stiffness") {
@@ -331,7 +331,7 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
         (None, None) => None,
         _ => {
             return fail(
-                "simulate: give `mesh_damping_ratio` (–) or `mesh_damping` (N·s/m), not both",
+                "simulate: give `mesh_damping_ratio` (–) or `mesh_damping` (e.g. 1000*Ns_per_m), not both",
             )
         }
     };
@@ -352,20 +352,23 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
     if let Some(t) = o.get("torque") {
         p.torque = Some(torque_of(t, "simulate: torque")?);
     }
-    p.reduction = match (o.get("reduction"), o.f64("cutoff")?) {
-        (Some(r), None) => match r.read_lock::<Reduction>() {
-            Some(r) => *r,
-            None => {
-                return fail(format!(
-                    "simulate: `reduction` must be modes(n), got {}",
-                    type_of(r)
-                ))
-            }
-        },
-        (None, Some(f)) => Reduction::Cutoff(f),
-        (None, None) => Reduction::Full,
-        _ => return fail("simulate: give `reduction: modes(n)` or `cutoff: f_max` (Hz), not both"),
-    };
+    p.reduction =
+        match (o.get("reduction"), o.f64("cutoff")?) {
+            (Some(r), None) => match r.read_lock::<Reduction>() {
+                Some(r) => *r,
+                None => {
+                    return fail(format!(
+                        "simulate: `reduction` must be modes(n), got {}",
+                        type_of(r)
+                    ))
+                }
+            },
+            (None, Some(f)) => Reduction::Cutoff(f),
+            (None, None) => Reduction::Full,
+            _ => return fail(
+                "simulate: give `reduction: modes(n)` or `cutoff: f_max` (e.g. 5000*Hz), not both",
+            ),
+        };
     if let Some(f) = faces {
         p.meshes
             .resize(sys.meshes.len().max(p.meshes.len()), MeshLaw::default());
@@ -402,8 +405,9 @@ pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<Dyn
     Ok(p)
 }
 
-/// The `slices`, `crowning` (m) and `misalignment` (m) options of `func` (THEORY.md §D.6):
-/// `None` when none is given; the gaps need `slices`.
+/// The `slices`, `crowning` and `misalignment` options of `func` (THEORY.md §D.6; the two gaps
+/// are lengths, declared `[um]` in the caller's option table, returned in m): `None` when none
+/// is given; the gaps need `slices`.
 pub fn faces_of(o: &Opts, func: &str) -> RResult<Option<FaceSlices>> {
     let crowning = o.f64("crowning")?;
     let misalignment = o.f64("misalignment")?;
@@ -425,14 +429,14 @@ pub fn faces_of(o: &Opts, func: &str) -> RResult<Option<FaceSlices>> {
     };
     if !(f.crowning.is_finite() && f.crowning >= 0.0) {
         return fail(format!(
-            "{func}: `crowning` {} m is outside the allowed range ≥ 0 m",
-            f.crowning
+            "{func}: `crowning` {} is outside the allowed range ≥ 0 um",
+            crate::quantity::Quantity::new(f.crowning, crate::quantity::Dim::LENGTH)
         ));
     }
     if !f.misalignment.is_finite() {
         return fail(format!(
-            "{func}: `misalignment` must be finite (m), got {}",
-            f.misalignment
+            "{func}: `misalignment` must be a finite length (e.g. 15*um), got {}",
+            crate::quantity::Quantity::new(f.misalignment, crate::quantity::Dim::LENGTH)
         ));
     }
     Ok(Some(f))
