@@ -17,6 +17,67 @@ use crate::units::MM;
 use rhai::{Array, Dynamic, Engine, Map, NativeCallContext, Position};
 use std::sync::Arc;
 
+/// Options of `shaft(#{ … })` (units declared once: lengths in mm).
+pub const SHAFT_OPTIONS: &[&str] = &[
+    "name",
+    "length [mm]",
+    "diameter [mm]",
+    "bore [mm]",
+    "sections",
+    "material",
+    "element_length [mm]",
+];
+
+/// Options of one `sections` entry of `shaft(#{ … })`.
+pub const SECTION_OPTIONS: &[&str] = &["length [mm]", "diameter [mm]", "bore [mm]"];
+
+/// Options of `box.bearing(shaft, at, #{ … })`: stiffnesses, torsional stiffnesses and dampings.
+pub const BEARING_OPTIONS: &[&str] = &[
+    "name",
+    "radial [N_per_m]",
+    "kx [N_per_m]",
+    "ky [N_per_m]",
+    "axial [N_per_m]",
+    "tilt [Nm_per_rad]",
+    "tilt_x [Nm_per_rad]",
+    "tilt_y [Nm_per_rad]",
+    "damping [Ns_per_m]",
+    "cx [Ns_per_m]",
+    "cy [Ns_per_m]",
+    "axial_damping [Ns_per_m]",
+    "tilt_damping [Nm*s/rad]",
+];
+
+/// Options of `box.mass(shaft, at, #{ … })`: mass and inertias.
+pub const MASS_OPTIONS: &[&str] = &["name", "mass [kg]", "ip [kg*m**2]", "id [kg*m**2]"];
+
+/// Options of `box.brake(shaft, at, #{ … })`: torsional stiffness and damping.
+pub const BRAKE_OPTIONS: &[&str] = &["stiffness [Nm_per_rad]", "damping [Nm*s/rad]"];
+
+/// Options of `box.load(shaft, at, #{ … })`: load inertia and torque.
+pub const LOAD_OPTIONS: &[&str] = &["inertia [kg*m**2]", "torque [Nm]"];
+
+/// Options of `ball_bearing(#{ … })`: geometry lengths, contact angle, radial load.
+pub const BALL_BEARING_OPTIONS: &[&str] = &[
+    "name",
+    "balls",
+    "ball_diameter [mm]",
+    "pitch_diameter [mm]",
+    "inner_groove_radius [mm]",
+    "outer_groove_radius [mm]",
+    "contact_angle [deg]",
+    "load [N]",
+    "material",
+];
+
+/// Options of `box.connect(pair, #{ … })`: line-of-centres angle, stiffness, damping.
+pub const CONNECT_OPTIONS: &[&str] = &[
+    "psi [deg]",
+    "stiffness [N_per_m]",
+    "damping [Ns_per_m]",
+    "name",
+];
+
 /// Default largest element length of a shaft (m): 5 mm gives the paper's 120 mm shafts 24
 /// elements, and tutorial 8 shows its 12 lowest frequencies within 0.3 % of 2.5 mm elements.
 pub const DEFAULT_ELEMENT_LENGTH: f64 = 5.0 * MM;
@@ -48,19 +109,7 @@ fn at(nc: &NativeCallContext) -> (String, usize) {
 }
 
 fn shaft_from(map: &Map) -> RResult<ShaftSpec> {
-    let o = Opts::new(
-        "shaft",
-        map,
-        &[
-            "name",
-            "length [mm]",
-            "diameter [mm]",
-            "bore [mm]",
-            "sections",
-            "material",
-            "element_length [mm]",
-        ],
-    )?;
+    let o = Opts::new("shaft", map, SHAFT_OPTIONS)?;
     let name = o.str("name")?.unwrap_or_else(|| "shaft".into());
     let sections = match o.get("sections") {
         Some(v) => {
@@ -72,7 +121,7 @@ fn shaft_from(map: &Map) -> RResult<ShaftSpec> {
                     return fail(format!("shaft `{name}`: section {i} must be a map #{{ length, diameter, bore }}"));
                 };
                 let what = format!("shaft `{name}`: section {i}");
-                let so = Opts::new(&what, &m, &["length [mm]", "diameter [mm]", "bore [mm]"])?;
+                let so = Opts::new(&what, &m, SECTION_OPTIONS)?;
                 Ok(SectionSpec { length: so.req_f64("length")?, outer_diameter: so.req_f64("diameter")?, inner_diameter: so.f64_or("bore", 0.0)? })
             }).collect::<RResult<Vec<_>>>()?
         }
@@ -170,25 +219,7 @@ impl Gearbox {
 }
 
 fn bearing_from(shaft: &str, position: f64, map: &Map, index: usize) -> RResult<BearingSpec> {
-    let o = Opts::new(
-        "bearing",
-        map,
-        &[
-            "name",
-            "radial [N_per_m]",
-            "kx [N_per_m]",
-            "ky [N_per_m]",
-            "axial [N_per_m]",
-            "tilt [Nm_per_rad]",
-            "tilt_x [Nm_per_rad]",
-            "tilt_y [Nm_per_rad]",
-            "damping [Ns_per_m]",
-            "cx [Ns_per_m]",
-            "cy [Ns_per_m]",
-            "axial_damping [Ns_per_m]",
-            "tilt_damping [Nm*s/rad]",
-        ],
-    )?;
+    let o = Opts::new("bearing", map, BEARING_OPTIONS)?;
     Ok(BearingSpec {
         name: o.str("name")?.unwrap_or_else(|| format!("B{}", index + 1)),
         shaft: shaft.to_string(),
@@ -260,7 +291,7 @@ fn register_building(engine: &mut Engine) {
     def(engine, "mass", &["box: &mut gearbox", "shaft: string", "at: quantity (mm)", "opts: map", "()"],
         "A point mass with inertias (coupling, rotor) at `at` (a length) on a shaft: #{ name, mass (e.g. 2*kg), ip (polar, e.g. 0.01*kg*m**2), id (diametral, kg·m²) }.",
         |nc: NativeCallContext, b: &mut Gearbox, shaft: &str, pos: Dynamic, m: Map| -> RResult<()> {
-            let o = Opts::new("mass", &m, &["name", "mass [kg]", "ip [kg*m**2]", "id [kg*m**2]"])?;
+            let o = Opts::new("mass", &m, MASS_OPTIONS)?;
             let name = o.str("name")?.unwrap_or_else(|| format!("M{}", b.spec.masses.len() + 1));
             b.note(&nc, &name);
             b.add_mass(PointMass { name, shaft: shaft.into(), position: at_of(&pos, "mass: at")?, mass: o.f64_or("mass", 0.0)?, polar_inertia: o.f64_or("ip", 0.0)?, diametral_inertia: o.f64_or("id", 0.0)? });
@@ -312,14 +343,14 @@ fn register_loads(engine: &mut Engine) {
     def(engine, "brake", &["box: &mut gearbox", "shaft: string", "at: quantity (mm)", "opts: map", "()"],
         "A torsional brake with #{ stiffness (torsional, e.g. 1e4*Nm_per_rad; rigid if absent), damping (N·m·s/rad, e.g. 2*Nm*s/rad) } at `at` (a length) on a shaft.",
         |b: &mut Gearbox, shaft: &str, pos: Dynamic, m: Map| -> RResult<()> {
-            let o = Opts::new("brake", &m, &["stiffness [Nm_per_rad]", "damping [Nm*s/rad]"])?;
+            let o = Opts::new("brake", &m, BRAKE_OPTIONS)?;
             b.add_brake(BrakeSpec { shaft: shaft.into(), position: at_of(&pos, "brake: at")?, stiffness: o.f64("stiffness")?, damping: o.f64_or("damping", 0.0)? });
             Ok(())
         });
     def(engine, "load", &["box: &mut gearbox", "shaft: string", "at: quantity (mm)", "opts: map", "()"],
         "A load inertia #{ inertia (e.g. 0.05*kg*m**2), torque (e.g. 80*Nm, opposing the driven rotation) } at `at` (a length) on a shaft (the train may then roll freely).",
         |b: &mut Gearbox, shaft: &str, pos: Dynamic, m: Map| -> RResult<()> {
-            let o = Opts::new("load", &m, &["inertia [kg*m**2]", "torque [Nm]"])?;
+            let o = Opts::new("load", &m, LOAD_OPTIONS)?;
             b.add_load(LoadInertia { shaft: shaft.into(), position: at_of(&pos, "load: at")?, inertia: o.req_f64("inertia")?, torque: o.f64_or("torque", 0.0)? });
             Ok(())
         });
@@ -366,7 +397,7 @@ fn register_files(engine: &mut Engine, ctx: &Ctx) {
     def(engine, "ball_bearing", &["opts: map", "map"],
         "Radial stiffness of a radial ball bearing at its operating load, as bearing options: #{ balls, ball_diameter, pitch_diameter, inner_groove_radius, outer_groove_radius (lengths, e.g. 7.9*mm), contact_angle (an angle, default 0*deg), load (radial force, e.g. 2*kN, required), material (default steel), name } → #{ radial (a stiffness, N/m) } (Stribeck load share and Hertz contact; see std/bearings).",
         |m: Map| -> RResult<Map> {
-            let o = Opts::new("ball_bearing", &m, &["name", "balls", "ball_diameter [mm]", "pitch_diameter [mm]", "inner_groove_radius [mm]", "outer_groove_radius [mm]", "contact_angle [deg]", "load [N]", "material"])?;
+            let o = Opts::new("ball_bearing", &m, BALL_BEARING_OPTIONS)?;
             let mat = match o.get("material") {
                 Some(v) => super::api_gear::material(v, "ball_bearing")?,
                 None => Material::steel(),
@@ -394,16 +425,7 @@ fn register_files(engine: &mut Engine, ctx: &Ctx) {
 }
 
 fn connect(nc: &NativeCallContext, b: &mut Gearbox, p: Pair, m: &Map) -> RResult<()> {
-    let o = Opts::new(
-        "connect",
-        m,
-        &[
-            "psi [deg]",
-            "stiffness [N_per_m]",
-            "damping [Ns_per_m]",
-            "name",
-        ],
-    )?;
+    let o = Opts::new("connect", m, CONNECT_OPTIONS)?;
     let stiffness = match o.get("stiffness") {
         None => PairStiffness::Ltca,
         Some(v) => match v.read_lock::<super::api_ste::Ste>() {
@@ -470,6 +492,36 @@ mod tests {
         assert_eq!(unit_dim("Nm_per_rad"), Dim::TORQUE);
         assert_eq!(unit_dim("N*m"), Dim::TORQUE);
         assert_eq!(unit_dim("N/m"), Dim::STIFFNESS);
+        // Every declaration of these files' option tables reads as table units (`unit_dim`
+        // panics naming the bad one), and a bracket is never left empty.
+        use crate::script::{api_box_results as r, api_box_runs as u, api_dyn_opts as d};
+        use crate::script::{api_examples as x, args::opt_unit};
+        let tables: [&[&str]; 16] = [
+            super::SHAFT_OPTIONS,
+            super::SECTION_OPTIONS,
+            super::BEARING_OPTIONS,
+            super::MASS_OPTIONS,
+            super::BRAKE_OPTIONS,
+            super::LOAD_OPTIONS,
+            super::BALL_BEARING_OPTIONS,
+            super::CONNECT_OPTIONS,
+            r::MODES_OPTIONS,
+            r::FACE_LOAD_OPTIONS,
+            r::STATIC_OPTIONS,
+            u::CAMPBELL_OPTIONS,
+            d::PROBE_OPTIONS,
+            d::SIMULATE_OPTIONS,
+            x::PAPER_GEARBOX_OPTIONS,
+            x::PAPER_PAIR_OPTIONS,
+        ];
+        let declared: Vec<&str> = tables
+            .iter()
+            .flat_map(|t| t.iter().filter_map(|e| opt_unit(e)))
+            .collect();
+        assert!(declared.len() >= 40, "{} declared units", declared.len());
+        for u in declared {
+            assert!(!unit_dim(u).is_none(), "`{u}` declares no dimension");
+        }
     }
 
     #[test]

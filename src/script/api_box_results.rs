@@ -15,6 +15,20 @@ use crate::units::MM;
 use rhai::{Array, Dynamic, Engine, Map, INT};
 use std::sync::Arc;
 
+/// Options of `box.modes(n, #{ … })`.
+pub const MODES_OPTIONS: &[&str] = &["law", "stiffness", "torque [Nm]"];
+
+/// Options of `box.face_load(pair, #{ … })`: face gaps in um, torque.
+pub const FACE_LOAD_OPTIONS: &[&str] = &[
+    "slices",
+    "crowning [um]",
+    "misalignment [um]",
+    "torque [Nm]",
+];
+
+/// Options of `box.static(#{ … })`: the input torque.
+pub const STATIC_OPTIONS: &[&str] = &["torque [Nm]"];
+
 /// Modes of an assembled gearbox.
 #[derive(Clone)]
 pub struct Modes {
@@ -237,7 +251,7 @@ pub fn register(engine: &mut Engine) {
 /// `box.modes(n, #{ law, stiffness, torque })` (module of the stiffness: `api_dyn_opts::modal_stiffness`).
 fn modes_with(b: &mut Gearbox, n: Dynamic, opts: &Map) -> RResult<Modes> {
     let n = count(&n, "modes: n", 1)?;
-    let o = Opts::new("modes", opts, &["law", "stiffness", "torque [Nm]"])?;
+    let o = Opts::new("modes", opts, MODES_OPTIONS)?;
     let sys = b.system()?;
     let (sys, note) = super::api_dyn_opts::modal_stiffness(b, sys, &o, "modes")?;
     if n > sys.n_dof {
@@ -337,16 +351,7 @@ fn register_modes(engine: &mut Engine) {
 /// `box.face_load(pair, #{ slices, … })`: the static face-load distribution (THEORY.md §D.6),
 /// the gear bodies' hub twist in series with the slices.
 fn face_load(b: &Gearbox, p: &Pair, m: &Map) -> RResult<Map> {
-    let o = Opts::new(
-        "face_load",
-        m,
-        &[
-            "slices",
-            "crowning [um]",
-            "misalignment [um]",
-            "torque [Nm]",
-        ],
-    )?;
+    let o = Opts::new("face_load", m, FACE_LOAD_OPTIONS)?;
     let Some(faces) = super::api_dyn_opts::faces_of(&o, "face_load")? else {
         return fail(format!(
             "face_load: option `slices` (1–{}) is required",
@@ -407,7 +412,7 @@ fn register_statics(engine: &mut Engine) {
         &["box: &mut gearbox", "opts: map", "static_solution"],
         "Static solution with #{ torque (the input torque, e.g. 100*Nm, scaling every load) }.",
         |b: &mut Gearbox, m: Map| -> RResult<Static> {
-            let o = Opts::new("static", &m, &["torque [Nm]"])?;
+            let o = Opts::new("static", &m, STATIC_OPTIONS)?;
             solve_static(b, o.f64("torque")?)
         },
     );

@@ -14,6 +14,23 @@ use crate::solve::modal::{self, ModalParams};
 use rhai::{Dynamic, Engine, Map, NativeCallContext};
 use std::sync::Arc;
 
+/// Options of `box.campbell(#{ … })`: speeds in rpm, f_max in Hz, torque.
+pub const CAMPBELL_OPTIONS: &[&str] = &[
+    "speeds [rpm]",
+    "modes",
+    "points",
+    "mesh_harmonics",
+    "shaft_harmonics",
+    "gyroscopic",
+    "f_max [Hz]",
+    "title",
+    "width",
+    "height",
+    "law",
+    "stiffness",
+    "torque [Nm]",
+];
+
 /// Register `ste`, `simulate_1d` and `campbell` on a gearbox.
 pub fn register(engine: &mut Engine, ctx: &Ctx) {
     register_box_ste(engine, ctx);
@@ -123,7 +140,7 @@ fn register_box_campbell(engine: &mut Engine) {
     def(engine, "campbell", &["box: &mut gearbox", "opts: map", "campbell"],
         "Campbell diagram of the gearbox against the input-shaft speed: #{ speeds: [from, to] (rotation speeds, e.g. [0*rpm, 6000*rpm]), modes (default 10), points (default 60), mesh_harmonics (default 2), shaft_harmonics (default 1), gyroscopic (default false), f_max (a frequency, e.g. 5000*Hz), title, law: \"connect\" (default) | \"tangent\" with stiffness (STE or STE table per mesh) and torque (input torque, e.g. 100*Nm) as box.modes(n, opts) }; mesh-order and shaft-order lines, crossings marked; the default title names the mesh stiffness used.",
         |b: &mut Gearbox, m: Map| -> RResult<super::api_report::Campbell> {
-            let o = Opts::new("campbell", &m, &["speeds [rpm]", "modes", "points", "mesh_harmonics", "shaft_harmonics", "gyroscopic", "f_max [Hz]", "title", "width", "height", "law", "stiffness", "torque [Nm]"])?;
+            let o = Opts::new("campbell", &m, CAMPBELL_OPTIONS)?;
             let Some(sp) = o.floats("speeds")? else {
                 return fail("campbell: option `speeds: [from, to]` (input-shaft speeds, e.g. [0*rpm, 6000*rpm]) is required");
             };

@@ -11,6 +11,30 @@ use crate::solve::dynamics::{
 };
 use rhai::{Array, Dynamic, Map};
 
+/// Options of one probe map of `simulate(…, #{ probes })`: `at` is a length.
+pub const PROBE_OPTIONS: &[&str] = &[
+    "mesh", "quantity", "slice", "shaft", "at [mm]", "dof", "kind", "section", "bearing",
+];
+
+/// Options of `box.simulate(sweep, #{ … })` (units declared once).
+pub const SIMULATE_OPTIONS: &[&str] = &[
+    "stiffness",
+    "steps_per_mesh",
+    "damping_ratio",
+    "mesh_damping_ratio",
+    "mesh_damping [Ns_per_m]",
+    "probes",
+    "every",
+    "reduction",
+    "cutoff [Hz]",
+    "torque [Nm]",
+    "slices",
+    "crowning [um]",
+    "misalignment [um]",
+    "law",
+    "friction",
+];
+
 fn mesh_quantity(s: &str) -> RResult<MeshQuantity> {
     Ok(match s {
         "force" | "mesh_force" => MeshQuantity::Force,
@@ -49,13 +73,7 @@ fn probe_of(v: &Dynamic, i: usize, slices: usize) -> RResult<Vec<Probe>> {
         return fail(format!("probe {i} must be a map (#{{ mesh, quantity }}, #{{ shaft, at, dof, kind }}, #{{ shaft, at, section }}, #{{ bearing, dof }}) or \"energy\", got {}", type_of(v)));
     };
     let what = format!("probe {i}");
-    let o = Opts::new(
-        &what,
-        &m,
-        &[
-            "mesh", "quantity", "slice", "shaft", "at [mm]", "dof", "kind", "section", "bearing",
-        ],
-    )?;
+    let o = Opts::new(&what, &m, PROBE_OPTIONS)?;
     if let Some(mesh) = o.str("mesh")? {
         let quantity = mesh_quantity(&o.str("quantity")?.unwrap_or_else(|| "force".into()))?;
         if quantity == MeshQuantity::SliceLoad(0) {
@@ -270,27 +288,7 @@ pub fn modal_stiffness(
 }
 
 pub fn params_of(b: &Gearbox, sys: &crate::fe::System, map: &Map) -> RResult<DynamicsParams> {
-    let o = Opts::new(
-        "simulate",
-        map,
-        &[
-            "stiffness",
-            "steps_per_mesh",
-            "damping_ratio",
-            "mesh_damping_ratio",
-            "mesh_damping [Ns_per_m]",
-            "probes",
-            "every",
-            "reduction",
-            "cutoff [Hz]",
-            "torque [Nm]",
-            "slices",
-            "crowning [um]",
-            "misalignment [um]",
-            "law",
-            "friction",
-        ],
-    )?;
+    let o = Opts::new("simulate", map, SIMULATE_OPTIONS)?;
     let mut p = DynamicsParams::default();
     let faces = faces_of(&o, "simulate")?;
     let (tangent, fdf) = match o.str("law")?.as_deref() {

@@ -9,23 +9,25 @@ use crate::geometry::Pair;
 use crate::quantity::{Dim, Quantity};
 use rhai::{Dynamic, Engine, Map};
 
+/// Options of `paper_gearbox(pair, torque, #{ … })` (units declared once).
+pub const PAPER_GEARBOX_OPTIONS: &[&str] = &[
+    "span [mm]",
+    "gear_at [mm]",
+    "k_radial [N_per_m]",
+    "k_axial [N_per_m]",
+    "element_length [mm]",
+    "drive_inertia [kg*m**2]",
+    "load_inertia [kg*m**2]",
+    "coupling [Nm_per_rad]",
+    "coupling_damping [Nm*s/rad]",
+    "shaft_modulus [GPa]",
+];
+
+/// Options of `paper_pair(backlash, #{ … })`.
+pub const PAPER_PAIR_OPTIONS: &[&str] = &["hub_radius [mm]"];
+
 fn paper_options(torque: &Dynamic, map: &Map) -> RResult<PaperOptions> {
-    let o = Opts::new(
-        "paper_gearbox",
-        map,
-        &[
-            "span [mm]",
-            "gear_at [mm]",
-            "k_radial [N_per_m]",
-            "k_axial [N_per_m]",
-            "element_length [mm]",
-            "drive_inertia [kg*m**2]",
-            "load_inertia [kg*m**2]",
-            "coupling [Nm_per_rad]",
-            "coupling_damping [Nm*s/rad]",
-            "shaft_modulus [GPa]",
-        ],
-    )?;
+    let o = Opts::new("paper_gearbox", map, PAPER_GEARBOX_OPTIONS)?;
     let d = PaperOptions::default();
     // A value of `key` as a quantity of its declared dimension, for the range in an error.
     let shown = |key: &str, v: f64| Quantity::new(v, super::quantity_ops::unit_dim(o.unit(key)));
@@ -79,7 +81,7 @@ pub fn register(engine: &mut Engine) {
     def(engine, "paper_pair", &["backlash: quantity (um)", "opts: map", "mesh"],
         "The paper's pair with `backlash` (a length, e.g. 50*um) and #{ hub_radius (a length, e.g. 12*mm: both gear bodies' hub, from which the body twists in series with the mesh; default the 10 mm shaft radius, allowed from the 10 mm bore radius to the root radius) }.",
         |backlash: Dynamic, m: Map| -> RResult<Pair> {
-            let o = Opts::new("paper_pair", &m, &["hub_radius [mm]"])?;
+            let o = Opts::new("paper_pair", &m, PAPER_PAIR_OPTIONS)?;
             examples::paper_pair_with_hub(qnum(&backlash, "paper_pair: backlash", "um")?, o.f64("hub_radius")?).map_err(engine_err)
         });
     def(engine, "paper_gearbox", &["pair: mesh", "torque: quantity (Nm)", "opts: map", "gearbox"],
