@@ -13,8 +13,8 @@ let zeta_mesh   = param("zeta_mesh", 0.05);       // 3D mesh damping ratio (mesh
 let zeta_modal  = param("zeta_modal", 0.02);      // 3D structural modal damping
 let span        = param("span", 120 * mm);        // shaft length, bearings at both ends
 let gear_at     = param("gear_at", 40 * mm);      // the gear 40 mm from the nearest bearing (paper)
-let k_radial    = param("k_radial", 5e8);         // N/m per bearing
-let k_axial     = param("k_axial", 1e8);          // N/m, on the bearing at 0 of each shaft
+let k_radial    = param("k_radial", 5e8*N_per_m); // per bearing
+let k_axial     = param("k_axial", 1e8*N_per_m);  // on the bearing at 0 of each shaft
 let modes_kept  = param("modes_kept", 40);        // 3D pseudo-modal reduction (see note below)
 let steps       = param("steps_per_mesh", 0);     // 0: chosen from the model (1D 32, 3D 32 at 15000 rpm)
 // The rotors (THEORY §I.1). The paper's Table 2 gives I1 = I2 = 0.0115 kg·m² for its 1D model
@@ -22,12 +22,12 @@ let steps       = param("steps_per_mesh", 0);     // 0: chosen from the model (1
 // the input's start and a load inertia at the output's end (`rotor_inertia`; 0: the gear
 // blanks alone), and the 1D model takes the same 0.0115 (`inertia_1d`; 0: the whole rotors
 // of the 3D model, box.polar_inertia — drive or load + gear blank + shaft).
-let rotor_inertia = param("rotor_inertia", 0.0115);   // kg·m², 3D drive and load inertias
-let inertia_1d    = param("inertia_1d", 0.0115);      // kg·m², 1D I1 = I2 (0: from the 3D rotors)
-// The load reacts the torque through a torsional coupling to ground (N·m/rad; 0: a rigid brake
+let rotor_inertia = param("rotor_inertia", 0.0115*kg*m**2);   // 3D drive and load inertias
+let inertia_1d    = param("inertia_1d", 0.0115*kg*m**2);      // 1D I1 = I2 (0: from the 3D rotors)
+// The load reacts the torque through a torsional coupling to ground (0: a rigid brake
 // at the output's end, which holds the load inertia still). 1e4 N·m/rad puts the rig's rolling
 // mode at 45 Hz (mode 1 of the table), below the lowest mesh frequency of the sweep (467 Hz).
-let coupling      = param("coupling", 1e4);
+let coupling      = param("coupling", 1e4*Nm_per_rad);
 // Mesh laws side by side: the paper's secant law (eq. 4) and the force–deflection law (FDF,
 // THEORY §A.9) in both models; "tangent" here runs the 3D model at the FDF's stiffness about
 // the operating torque instead.
@@ -59,7 +59,7 @@ let ste_flex  = box.ste(pair, #{ torque: torque, shafts: "flexible" });
 let misalignment = box.static().misalignment(pair);
 // The force–deflection law of each case: the STE over torques (rigid shafts; flexible shafts
 // with the operating misalignment held on every row), bracketing the dynamic swing.
-let torques = [25, 50, 75, 100, 150, 200, 300];
+let torques = [25*Nm, 50*Nm, 75*Nm, 100*Nm, 150*Nm, 200*Nm, 300*Nm];
 let table_rigid = box.ste_table(pair, #{ torques: torques, shafts: "rigid" });
 let table_flex  = box.ste_table(pair, #{ torques: torques, torque: torque });
 print(ste_rigid);
@@ -70,7 +70,7 @@ fig7.save("paper/fig07_ste.svg");
 // --- modes and Campbell diagram --------------------------------------------------------------
 let modes = box.modes(14);
 print(modes);
-let campbell_plot = box.campbell(#{ speeds: [1000*rpm, 15000*rpm], modes: 14, f_max: 15000,
+let campbell_plot = box.campbell(#{ speeds: [1000*rpm, 15000*rpm], modes: 14, f_max: 15000*Hz,
                                     title: "Campbell diagram of the 3D model" });
 campbell_plot.save("paper/campbell.svg");
 let mesh_mode = 0.0;
@@ -143,7 +143,7 @@ for c in cases {
     let theta = r3.probe("input", gear_at, "theta_z");
     let sig = if sg_of == "tangential" { (theta * pair.pinion.base_radius).rename("r_b1·θz at the pinion", "m") }
               else { theta.rename("θz at the pinion", "rad") };
-    let sg = spectrogram(sig, #{ speed: r3.speed, orders: harmonics, db: true, f_max: 15000,
+    let sg = spectrogram(sig, #{ speed: r3.speed, orders: harmonics, db: true, f_max: 15000*Hz,
                                  title: `Input ${if sg_of == "tangential" { "tangential displacement" } else { "torsion" }} at the pinion, ${name} (the paper's Fig. ${fig + 2})` });
     sg.save(`paper/fig${two(fig + 2)}_spectrogram_${tag}.svg`);
     plots += [cmp_.plot, force_n, fig_t, sg];
@@ -159,9 +159,9 @@ for c in cases {
     let n = res[tag];
     numbers += [[`${name}: 1D dynamic factor, secant / FDF`, `${fmt(n.k_1d)} / ${fmt(n.k_1d_fdf)}`, "–"],
                 [`${name}: 3D dynamic factor, secant / ${law_3d_name}`, `${fmt(n.k_3d)} / ${fmt(n.k_3d_2)}`, "–"],
-                [`${name}: 1D peak at, secant / FDF`, `${fmt(n.rpm_1d)} / ${fmt(n.rpm_1d_fdf)}`, "rpm"],
-                [`${name}: 3D peak at, secant / ${law_3d_name}`, `${fmt(n.rpm_3d)} / ${fmt(n.rpm_3d_2)}`, "rpm"],
-                [`${name}: dynamic torque (largest |T − mean|), input / output shaft`, `${fmt(n.t_in)} / ${fmt(n.t_out)}`, "N·m"],
+                [`${name}: 1D peak at, secant / FDF`, `${fmt(n.rpm_1d / rpm)} / ${fmt(n.rpm_1d_fdf / rpm)}`, "rpm"],
+                [`${name}: 3D peak at, secant / ${law_3d_name}`, `${fmt(n.rpm_3d / rpm)} / ${fmt(n.rpm_3d_2 / rpm)}`, "rpm"],
+                [`${name}: dynamic torque (largest |T − mean|), input / output shaft`, `${fmt(n.t_in / Nm)} / ${fmt(n.t_out / Nm)}`, "N·m"],
                 [`${name}: static output-shaft torque`, abs(t_out.mean()), "N·m"]];
     fig += 3; k += 1;
 }
@@ -170,8 +170,8 @@ for c in cases {
 // Equal inertias and near-rigid shafts (E × 1000, bearings 1e12 N/m): the 3D mesh mode must be
 // the 1D model's natural frequency with the 3D rotors' inertias (the only difference left is
 // the shafts' residual compliance and the rolling mode on the coupling).
-let stiff = paper::gearbox(pair, torque, box_opts + #{ shaft_modulus: 2e14, k_radial: 1e12, k_axial: 1e12,
-                                                       coupling: if coupling > 0.0 { coupling } else { 1e4 } });
+let stiff = paper::gearbox(pair, torque, box_opts + #{ shaft_modulus: 200000*GPa, k_radial: 1e12*N_per_m, k_axial: 1e12*N_per_m,
+                                                       coupling: if coupling > 0.0 { coupling } else { 1e4*Nm_per_rad } });
 let stiff_modes = stiff.modes(6);
 let stiff_mesh = 0.0;
 for i in 0..stiff_modes.count { if stiff_modes.labels[i].starts_with("mesh") && stiff_mesh == 0.0 { stiff_mesh = stiff_modes.frequencies[i]; } }
@@ -194,8 +194,9 @@ fn study(c) {
     let f3 = 0.0;
     for i in 0..ms.count { if ms.labels[i].starts_with("mesh") && f3 == 0.0 { f3 = ms.frequencies[i]; } }
     let m1 = oned(p, #{ torque: c.torque, stiffness: st, inertia1: c.i1, inertia2: c.i2, damping_ratio: c.zeta });
-    let row = #{ input: c.input, value: c.value, k_mean: st.k_mean, rpm_1d: 60.0 * m1.natural_frequency / 28.0,
-                 rpm_3d: 60.0 * f3 / 28.0, df_case2_1d: 0.0 };
+    // The pinion speed whose 28th order meets each frequency: f/28 revolutions per second.
+    let row = #{ input: c.input, value: c.value, k_mean: st.k_mean, rpm_1d: m1.natural_frequency / 28.0 * rev,
+                 rpm_3d: f3 / 28.0 * rev, df_case2_1d: 0.0 };
     if c.zeta_run {
         let sf = b.ste(p, #{ torque: c.torque, shafts: "flexible" });
         let m2 = oned(p, #{ torque: c.torque, stiffness: sf, inertia1: c.i1, inertia2: c.i2, damping_ratio: c.zeta });
@@ -208,7 +209,7 @@ let base_case = #{ backlash: backlash, torque: torque, box_opts: box_opts, span:
                    hub: 0.0, zeta: zeta_1d, i1: i1, i2: i2, zeta_run: false, input: "defaults", value: "" };
 let variants = [base_case + #{ zeta_run: true }];
 for h in [15*mm, 20*mm] { variants.push(base_case + #{ hub: h, input: "hub radius", value: `${fmt(h / mm)} mm` }); }
-for kr in [2e8, 2e9] { variants.push(base_case + #{ k_radial: kr, input: "bearing stiffness", value: `${fmt(kr)} N/m` }); }
+for kr in [2e8*N_per_m, 2e9*N_per_m] { variants.push(base_case + #{ k_radial: kr, input: "bearing stiffness", value: fmt(kr) }); }
 for sp in [100*mm, 160*mm] { variants.push(base_case + #{ span: sp, input: "span", value: `${fmt(sp / mm)} mm` }); }
 for z in [0.02, 0.10] { variants.push(base_case + #{ zeta: z, zeta_run: true, input: "1D damping ratio", value: fmt(z) }); }
 let study_rows = doe(variants, Fn("study"));
@@ -230,11 +231,11 @@ let bare_i1 = bare.polar_inertia("input"); let bare_i2 = bare.polar_inertia("out
 let t1 = max(c1.t_in, c1.t_out); let t2 = max(c2.t_in, c2.t_out);
 let claims = [
   ["Table 2: I1 = I2 = 0.0115 kg·m², 'obtained from the 3D model matrices'", "0.0115 kg·m²",
-   `3D rotors without drive or load: ${fmt(bare_i1)} (input), ${fmt(bare_i2)} kg·m² (output)`,
-   `the blanks of Table 2 do not give I1 = I2; their mean, ${fmt(0.5 * (bare_i1 + bare_i2))} kg·m², is within ${fmt(100.0 * abs(0.5 * (bare_i1 + bare_i2) / 0.0115 - 1.0))} % of 0.0115, which may be how the paper took it. The study adds the paper's value as drive and load inertias in 3D and keeps it in 1D`],
+   `3D rotors without drive or load: ${fmt(bare_i1)} (input), ${fmt(bare_i2)} (output)`,
+   `the blanks of Table 2 do not give I1 = I2; their mean, ${fmt(0.5 * (bare_i1 + bare_i2))}, is within ${fmt(100.0 * abs(0.5 * (bare_i1 + bare_i2) / (0.0115*kg*m**2) - 1.0))} % of 0.0115, which may be how the paper took it. The study adds the paper's value as drive and load inertias in 3D and keeps it in 1D`],
   ["case 1: 1D and 3D give 'similar results in terms of frequency of resonance'", "similar",
-   `3D/1D peak speed ${fmt(c1.rpm_3d / c1.rpm_1d)} (${fmt(c1.rpm_1d)} / ${fmt(c1.rpm_3d)} rpm)`,
-   `the 3D mesh mode (${fmt(mesh_mode)} Hz) holds the shafts' lateral and torsional compliance the 1D model lacks; with near-rigid shafts the 3D mesh mode is ${fmt(stiff_mesh)} Hz against the 1D ${fmt(stiff_1d)} Hz (the same rotors); over the unknown inputs the ratio spans ${fmt(ratio_range[0])}–${fmt(ratio_range[1])}`],
+   `3D/1D peak speed ${fmt(c1.rpm_3d / c1.rpm_1d)} (${fmt(c1.rpm_1d)} / ${fmt(c1.rpm_3d)})`,
+   `the 3D mesh mode (${fmt(mesh_mode)}) holds the shafts' lateral and torsional compliance the 1D model lacks; with near-rigid shafts the 3D mesh mode is ${fmt(stiff_mesh)} against the 1D ${fmt(stiff_1d)} (the same rotors); over the unknown inputs the ratio spans ${fmt(ratio_range[0])}–${fmt(ratio_range[1])}`],
   ["case 1: similar 'amplitude of variation of the exchanged mesh force'", "similar",
    `dynamic factor 1D ${fmt(c1.k_1d)}, 3D ${fmt(c1.k_3d)} (secant)`, "agrees: both small (the rigid-shaft STE ripple is small); with rigid shafts the STE is proportional to the load, so the FDF law gives the secant's numbers"],
   ["case 2: the 1D dynamic force 'increases almost four times with respect to the mean value'", "≈ 4",
@@ -244,11 +245,11 @@ let claims = [
    `3D dynamic factor ${fmt(c2.k_3d)} (secant) against ${fmt(c1.k_3d)} in case 1; ${law_3d_name} ${fmt(c2.k_3d_2)}`,
    "agrees: the 3D factor stays below the 1D one in case 2"],
   ["case 1: dynamic torque overload 'less than 5 N·m'", "< 5 N·m",
-   `${fmt(c1.t_in)} N·m input shaft, ${fmt(c1.t_out)} N·m output shaft (the mesh torque r_b1·F·cos β_b: up to ${fmt(c1.t_mesh)} N·m from its mean)`,
-   `${if t1 < 5.0 { "agrees (below 5 N·m)" } else { "above the paper" }}: the shafts' torsion between the gears and the rotors filters the mesh frequency; the paper's rotor placement and load reaction are not given`],
+   `${fmt(c1.t_in)} input shaft, ${fmt(c1.t_out)} output shaft (the mesh torque r_b1·F·cos β_b: up to ${fmt(c1.t_mesh)} from its mean)`,
+   `${if t1 < 5*Nm { "agrees (below 5 N·m)" } else { "above the paper" }}: the shafts' torsion between the gears and the rotors filters the mesh frequency; the paper's rotor placement and load reaction are not given`],
   ["case 2: dynamic torque overload 'limited to 12 N·m'", "12 N·m",
-   `${fmt(c2.t_in)} N·m input shaft, ${fmt(c2.t_out)} N·m output shaft (the mesh torque r_b1·F·cos β_b: up to ${fmt(c2.t_mesh)} N·m from its mean)`,
-   `${fmt(12.0 / t2)} times lower, same order; case 2 / case 1 = ${fmt(t2 / t1)} here, more than ${fmt(12.0 / 5.0)} in the paper: the larger misaligned STE ripple raises the torque, as the paper says`],
+   `${fmt(c2.t_in)} input shaft, ${fmt(c2.t_out)} output shaft (the mesh torque r_b1·F·cos β_b: up to ${fmt(c2.t_mesh)} from its mean)`,
+   `${fmt(12.0*Nm / t2)} times lower, same order; case 2 / case 1 = ${fmt(t2 / t1)} here, more than ${fmt(12.0 / 5.0)} in the paper: the larger misaligned STE ripple raises the torque, as the paper says`],
   ["case 2: the torsional response grows, 'resonances sharper and with higher amplitudes'", "higher",
    `largest spectrogram signal ×${fmt(c2.sg_peak / c1.sg_peak)} of case 1`, "agrees"],
 ];
@@ -263,34 +264,34 @@ for c in claims {
 // --- summary and report ----------------------------------------------------------------------
 print("");
 print("summary");
-for row in numbers { print(`  ${row[0]}: ${if type_of(row[1]) == "string" { row[1] } else { fmt(row[1]) }} ${row[2]}`); }
+for row in numbers { print(`  ${row[0]}: ${if type_of(row[1]) == "string" { `${row[1]} ${row[2]}` } else { fmt(row[1]) }}`); }
 let inputs = [
   ["pinion / wheel teeth", "28 / 53", "–", "paper (Table 2)"],
   ["normal module, pressure angle, helix angle", "3.175 mm, 20°, 20°", "–", "paper (Table 2)"],
   ["face width, rack", "26 mm, ISO 53 A", "–", "paper (Table 2)"],
   ["shaft diameter, E, density", "20 mm, 200 GPa (2e5 MPa), 7850 kg/m³", "–", "paper (Table 2)"],
   ["gear to near bearing", gear_at / mm, "mm", "paper"],
-  ["rotor inertia (1D I1 = I2)", i1, "kg·m²", if inertia_1d == 0.0115 { "paper (Table 2)" } else { "assumed" }],
-  ["3D drive and load inertias", rotor_inertia, "kg·m²", if rotor_inertia == 0.0115 { "paper's I1 = I2, placed at the shaft ends (assumed)" } else { "assumed" }],
+  ["rotor inertia (1D I1 = I2)", i1 / (kg*m**2), "kg·m²", if inertia_1d == 0.0115*kg*m**2 { "paper (Table 2)" } else { "assumed" }],
+  ["3D drive and load inertias", rotor_inertia / (kg*m**2), "kg·m²", if rotor_inertia == 0.0115*kg*m**2 { "paper's I1 = I2, placed at the shaft ends (assumed)" } else { "assumed" }],
   ["sweep", "1000 → 15000 rpm in 10 s", "–", "paper"],
-  ["pinion torque", torque, "N·m", "assumed"],
+  ["pinion torque", torque / Nm, "N·m", "assumed"],
   ["backlash", backlash / um, "µm", "assumed"],
   ["span", span / mm, "mm", "assumed"],
-  ["bearing radial / axial stiffness", `${fmt(k_radial)} / ${fmt(k_axial)}`, "N/m", "assumed"],
+  ["bearing radial / axial stiffness", `${fmt(k_radial / N_per_m)} / ${fmt(k_axial / N_per_m)}`, "N/m", "assumed"],
   ["gear bores / hub radius", "20 mm / 10 mm", "–", "assumed"],
-  ["load coupling", if coupling > 0.0 { coupling } else { "rigid brake" }, "N·m/rad", "assumed"],
+  ["load coupling", if coupling > 0.0 { coupling / Nm_per_rad } else { "rigid brake" }, "N·m/rad", "assumed"],
   ["damping: 1D mesh, 3D mesh, 3D modal", `${zeta_1d}, ${zeta_mesh}, ${zeta_modal}`, "–", "assumed"],
   ["3D reduction", `${modes_kept} modes + static corrections`, "–", "assumed (checked in tests/paper_case.rs)"],
 ];
 let mode_rows = [];
-for i in 0..modes.count { mode_rows.push([i + 1, modes.frequencies[i], modes.labels[i]]); }
+for i in 0..modes.count { mode_rows.push([i + 1, modes.frequencies[i] / Hz, modes.labels[i]]); }
 let ste_rows = [];
-for c in [["case 1: rigid shafts", ste_rigid, 0.0], ["case 2: flexible shafts", ste_flex, misalignment]] {
+for c in [["case 1: rigid shafts", ste_rigid, 0*um], ["case 2: flexible shafts", ste_flex, misalignment]] {
     let s = c[1];
-    ste_rows.push([c[0], c[2] / um, s.mean / um, s.ptp / um, s.k_mean, s.k_mean_pairs, s.k_tangent.mean()]);
+    ste_rows.push([c[0], c[2] / um, s.mean / um, s.ptp / um, s.k_mean / N_per_m, s.k_mean_pairs / N_per_m, s.k_tangent.mean() / N_per_m]);
 }
 let study_table = [];
-for r in study_rows { study_table.push([r.input, r.value, r.k_mean, r.rpm_1d, r.rpm_3d, r.ratio, if r.df_case2_1d > 0.0 { r.df_case2_1d } else { "–" }]); }
+for r in study_rows { study_table.push([r.input, r.value, r.k_mean / N_per_m, r.rpm_1d / rpm, r.rpm_3d / rpm, r.ratio, if r.df_case2_1d > 0.0 { r.df_case2_1d } else { "–" }]); }
 report("paper/report.html", plots, #{ title: "geardyn — the paper's 1D vs 3D study",
        numbers: numbers,
        notes: ["The figures are numbered once, by this report; each caption names the paper's figure it reproduces.",
@@ -311,10 +312,10 @@ assert(ste_flex.mean > ste_rigid.mean && ste_flex.ptp > ste_rigid.ptp, "flexible
 for c in [c1, c2] { for key in ["k_1d", "k_1d_fdf", "k_3d", "k_3d_2"] { assert(c[key] > 1.0, `${key} above 1`); } }
 // 1D: the force peaks at the primary resonance f_m = f_n, i.e. 60·f_n/z1 rpm (4 %: the TVMS
 // shifts the parametric resonance up by about 1 % and the run-up passes the peak late).
-assert_close(c1.rpm_1d, 60.0 * c1.f_n_1d / 28.0, 0.04, "case 1: 1D resonance speed");
+assert_close(c1.rpm_1d, c1.f_n_1d / 28.0 * rev, 0.04, "case 1: 1D resonance speed");
 // 3D: the force peaks where the 28th order crosses the mesh mode (the mode whose strain energy
 // is mostly in the mesh; 4 % for the same reasons, and the mode's stiffness varies with φ).
-assert_close(c1.rpm_3d, 60.0 * mesh_mode / 28.0, 0.04, "case 1: 3D resonance speed at the mesh mode");
+assert_close(c1.rpm_3d, mesh_mode / 28.0 * rev, 0.04, "case 1: 3D resonance speed at the mesh mode");
 // The misaligned mesh is softer (Fig. 7), so both secant resonances move down in speed (case 2).
 assert(c2.rpm_1d < c1.rpm_1d && c2.rpm_3d < c1.rpm_3d, "the softer misaligned mesh lowers the resonance speeds");
 // The explanation of claim 1: with equal rotors and near-rigid shafts (residual lateral

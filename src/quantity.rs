@@ -244,6 +244,7 @@ pub const UNITS: &[Unit] = &[
     unit!("N_per_um", 1e6, Dim::STIFFNESS, "newton per micrometre = 1e6 N/m"),
     unit!("Nm_per_rad", 1.0, Dim::TORQUE, "newton-metre per radian (torsional stiffness)"),
     unit!("Ns_per_m", 1.0, Dim::DAMPING, "newton-second per metre (damping)"),
+    unit!("Nms_per_rad", 1.0, Dim([2, 1, -1, 0, 0]), "newton-metre-second per radian (torsional damping)"),
     unit!("N_per_mm_um", 1e9, Dim::PRESSURE, "newton per millimetre face width and micrometre = 1e9 N/m² (ISO 6336's c′, c_γ)"),
     unit!("mm_um_per_N", 1e-9, Dim([1, -1, 2, 0, 0]), "millimetre face width × micrometre per newton = 1e-9 m²/N (ISO 6336's q′)"),
     unit!("Pa", 1.0, Dim::PRESSURE, "pascal"),

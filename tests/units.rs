@@ -86,7 +86,9 @@ fn unit_slips_are_errors_at_their_line_naming_the_parameter_and_the_fix() {
         let line = format!("u{i}.rhai:2");
         let missing: Vec<&&str> = want.iter().filter(|w| !msg.contains(**w)).collect();
         if !msg.contains(&line) || !missing.is_empty() {
-            failed.push(format!("{slip}\n  wanted {line} and {missing:?}\n  got: {msg}"));
+            failed.push(format!(
+                "{slip}\n  wanted {line} and {missing:?}\n  got: {msg}"
+            ));
         }
     }
     assert!(
@@ -116,7 +118,8 @@ fn with_set(name: &str, text: &str, script: &str) -> String {
 
 #[test]
 fn set_values_follow_the_same_rules() {
-    let script = "let t = param(\"torque\", 100*Nm);\nassert(t > 150*Nm, \"the --set value arrives\");\n";
+    let script =
+        "let t = param(\"torque\", 100*Nm);\nassert(t > 150*Nm, \"the --set value arrives\");\n";
     // Accepted: the same dimension in any unit of the table.
     assert_eq!(with_set("torque", "200*Nm", script), "accepted");
     assert_eq!(with_set("torque", "0.2*kNm", script), "accepted");
@@ -164,7 +167,11 @@ fn set_values_follow_the_same_rules() {
 fn truth(src: &str) -> bool {
     let base = common::scratch(&format!("id-{}", src.len()));
     let path = base.join("t.rhai");
-    std::fs::write(&path, format!("assert({src}, \"{}\");\n", src.replace('"', "'"))).unwrap();
+    std::fs::write(
+        &path,
+        format!("assert({src}, \"{}\");\n", src.replace('"', "'")),
+    )
+    .unwrap();
     let ctx = common::quiet_context(&base.join("out"), &base);
     geardyn::script::run_file(&ctx, &path)
         .map_err(|e| eprintln!("{src}: {e}"))
@@ -211,7 +218,10 @@ fn a_student_slip_from_the_issue_is_caught() {
         900,
         "let g = gear(#{ teeth: 20, module: 2, face_width: 15*mm });\n",
     );
-    assert!(e.contains("u900.rhai:1") && e.contains("write `2*mm`"), "{e}");
+    assert!(
+        e.contains("u900.rhai:1") && e.contains("write `2*mm`"),
+        "{e}"
+    );
     let base = common::scratch("student");
     let path = base.join("ok.rhai");
     std::fs::write(

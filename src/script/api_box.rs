@@ -45,14 +45,14 @@ pub const BEARING_OPTIONS: &[&str] = &[
     "cx [Ns_per_m]",
     "cy [Ns_per_m]",
     "axial_damping [Ns_per_m]",
-    "tilt_damping [Nm*s/rad]",
+    "tilt_damping [Nms_per_rad]",
 ];
 
 /// Options of `box.mass(shaft, at, #{ … })`: mass and inertias.
 pub const MASS_OPTIONS: &[&str] = &["name", "mass [kg]", "ip [kg*m**2]", "id [kg*m**2]"];
 
 /// Options of `box.brake(shaft, at, #{ … })`: torsional stiffness and damping.
-pub const BRAKE_OPTIONS: &[&str] = &["stiffness [Nm_per_rad]", "damping [Nm*s/rad]"];
+pub const BRAKE_OPTIONS: &[&str] = &["stiffness [Nm_per_rad]", "damping [Nms_per_rad]"];
 
 /// Options of `box.load(shaft, at, #{ … })`: load inertia and torque.
 pub const LOAD_OPTIONS: &[&str] = &["inertia [kg*m**2]", "torque [Nm]"];

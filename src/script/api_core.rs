@@ -14,7 +14,10 @@ fn close_pair(a: &Dynamic, e: &Dynamic) -> RResult<(f64, f64, String, String)> {
             None => Ok(Quantity::new(num(v, what)?, Dim::NONE)),
         }
     };
-    let (qa, qe) = (q(a, "assert_close: actual")?, q(e, "assert_close: expected")?);
+    let (qa, qe) = (
+        q(a, "assert_close: actual")?,
+        q(e, "assert_close: expected")?,
+    );
     if qa.dim != qe.dim {
         return fail(format!(
             "assert_close: `actual` is {} ({qa}), `expected` {} ({qe}); compare like with like, e.g. expected `4722.1*Hz`",

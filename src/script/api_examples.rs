@@ -19,7 +19,7 @@ pub const PAPER_GEARBOX_OPTIONS: &[&str] = &[
     "drive_inertia [kg*m**2]",
     "load_inertia [kg*m**2]",
     "coupling [Nm_per_rad]",
-    "coupling_damping [Nm*s/rad]",
+    "coupling_damping [Nms_per_rad]",
     "shaft_modulus [GPa]",
 ];
 

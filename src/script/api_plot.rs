@@ -113,12 +113,19 @@ fn make(v: &Dynamic, opts: &Map) -> RResult<Plot> {
             // A range in quantities is restated in the axis' unit (the first series'), plain
             // numbers are in that unit already.
             let axis = list.first().map_or(String::new(), |s| {
-                if key == "x_range" { s.x_unit.clone() } else { s.unit.clone() }
+                if key == "x_range" {
+                    s.x_unit.clone()
+                } else {
+                    s.unit.clone()
+                }
             });
             let u = super::quantity_ops::unit_q(&axis);
             let end = |v: &Dynamic| -> RResult<f64> {
                 if v.is::<crate::quantity::Quantity>() {
-                    Ok(super::args::qnum(v, &format!("plot: {key}"), &u.dim.unit_text())? / u.value)
+                    Ok(
+                        super::args::qnum(v, &format!("plot: {key}"), &u.dim.unit_text())?
+                            / u.value,
+                    )
                 } else {
                     num(v, key)
                 }

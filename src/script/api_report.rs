@@ -11,9 +11,9 @@ use super::api_signal::Spectro;
 use super::api_waterfall::Waterfall;
 use super::args::{count, fail, floats, num, qfloats, qnum, type_of, Opts, RResult};
 use super::quantity_ops::qv;
-use crate::quantity::Quantity;
 use super::{def, getter, Ctx};
 use crate::plot::heatmap::{render_lines, render_waterfall, ChartLine, LineChart, Marker};
+use crate::quantity::Quantity;
 use crate::series::{fmt_num, Series};
 use crate::signal::stft::order_label;
 use crate::units::RPM;
@@ -90,7 +90,10 @@ pub fn campbell(map: &Map) -> RResult<Campbell> {
     {
         return fail(format!(
             "campbell: `speeds` must hold at least 2 ascending speeds ≥ 0 rpm, got [{}] rpm",
-            w.iter().map(|v| fmt_num(v / RPM)).collect::<Vec<_>>().join(", ")
+            w.iter()
+                .map(|v| fmt_num(v / RPM))
+                .collect::<Vec<_>>()
+                .join(", ")
         ));
     }
     let mut modes = Vec::new();
@@ -270,9 +273,27 @@ fn number_row(name: &str, v: &Dynamic) -> RResult<(String, String, String)> {
         }
         fail(format!("report: number `{name}` must be a number, a string, [value, \"unit\"] or #{{ value, unit }}, got {}", type_of(v)))
     };
+    // A quantity with a unit named beside it is stated in that unit (`[x, "mm"]`).
+    let stated = |value: &Dynamic, unit: &str| -> RResult<String> {
+        match value.clone().try_cast::<Quantity>() {
+            Some(q) => {
+                let u = super::quantity_ops::unit_q(unit);
+                if u.dim != q.dim {
+                    return fail(format!(
+                        "report: number `{name}` is {} ({q}), its unit \"{unit}\" is {}",
+                        q.dim.describe(),
+                        u.dim.describe()
+                    ));
+                }
+                Ok(fmt_num(q.value / u.value))
+            }
+            None => text(value),
+        }
+    };
     if let Some(arr) = v.read_lock::<Array>() {
         if let [value, unit] = &arr[..] {
-            return Ok((name.into(), text(value)?, unit.to_string()));
+            let unit = unit.to_string();
+            return Ok((name.into(), stated(value, &unit)?, unit));
         }
         return fail(format!(
             "report: number `{name}` as an array must be [value, \"unit\"]"
@@ -281,7 +302,7 @@ fn number_row(name: &str, v: &Dynamic) -> RResult<(String, String, String)> {
     if let Some(m) = v.read_lock::<Map>() {
         let value = m.get("value").cloned().unwrap_or_default();
         let unit = m.get("unit").map(|u| u.to_string()).unwrap_or_default();
-        return Ok((name.into(), text(&value)?, unit));
+        return Ok((name.into(), stated(&value, &unit)?, unit));
     }
     Ok((name.into(), text(v)?, String::new()))
 }

@@ -2,8 +2,8 @@
 
 use super::args::{count, fail, floats, num, qfloats, qnum, type_of, Opts, RResult};
 use super::quantity_ops::{qv, qv_in, unit_q};
-use crate::quantity::{Dim, Quantity};
 use super::{def, getter, warn_call, Ctx};
+use crate::quantity::{Dim, Quantity};
 use crate::series::{fmt_num, linspace, Series};
 use rhai::{Array, Dynamic, Engine, FnPtr, Map, NativeCallContext, INT};
 use std::sync::Arc;
@@ -201,7 +201,12 @@ fn combine(a: &Series, b: &Dynamic, op: &str, f: fn(f64, f64) -> f64) -> RResult
         d.unit_text()
     };
     let y = match bv {
-        Ok(bs) => a.y.iter().zip(bs.y.iter()).map(|(p, q)| f(*p, *q)).collect(),
+        Ok(bs) => {
+            a.y.iter()
+                .zip(bs.y.iter())
+                .map(|(p, q)| f(*p, *q))
+                .collect()
+        }
         Err(k) => a.y.iter().map(|p| f(*p, k)).collect(),
     };
     Ok(Series {
@@ -332,7 +337,11 @@ fn register_statistics(engine: &mut Engine, ctx: &Ctx) {
                 if let Some(w) = non_finite_note(s) {
                     warn_call(&c, &nc, &w);
                 }
-                let unit = if of_x { s.x_unit.clone() } else { s.unit.clone() };
+                let unit = if of_x {
+                    s.x_unit.clone()
+                } else {
+                    s.unit.clone()
+                };
                 qv_in(f(s), &unit)
             },
         );

@@ -2,8 +2,8 @@
 //! and `pair.iso6336()`; the `ste_table` bindings are in `api_ste_table.rs`.
 
 use super::api_series::Row;
-use super::quantity_ops::{qv, qv_in};
 use super::args::{count, engine_err, fail, type_of, Opts, RResult};
+use super::quantity_ops::{qv, qv_in};
 use super::{def, getter, qgetters, warn_call, Ctx, QRow};
 use crate::geometry::Pair;
 use crate::series::{fmt_num, Series};
@@ -55,7 +55,12 @@ fn relief(v: &Dynamic, what: &str) -> RResult<TipRelief> {
     let o = Opts::new(
         what,
         &m,
-        &["amount [um]", "start_diameter [mm]", "start_roll_angle [deg]", "shape"],
+        &[
+            "amount [um]",
+            "start_diameter [mm]",
+            "start_roll_angle [deg]",
+            "shape",
+        ],
     )?;
     let start = match (o.f64("start_diameter")?, o.f64("start_roll_angle")?) {
         (Some(d), None) => ReliefStart::Diameter(d),
@@ -129,7 +134,11 @@ pub(super) fn ste_options(map: &Map) -> RResult<(SteOptions, Option<String>, Opt
                 ));
             };
             let what = format!("ste: {key}");
-            let g = Opts::new(&what, &m, &["tip_relief", "crowning [um]", "helix_slope [um]"])?;
+            let g = Opts::new(
+                &what,
+                &m,
+                &["tip_relief", "crowning [um]", "helix_slope [um]"],
+            )?;
             *slot = flank(&g, &what, *slot)?;
         }
     }

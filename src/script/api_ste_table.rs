@@ -146,14 +146,7 @@ fn register_table_methods(engine: &mut Engine, ctx: &Ctx) {
         "torques",
         "array",
         "Torques of the rows (torques).",
-        |t: &mut SteTab| -> Array {
-            t.table
-                .ste
-                .torques
-                .iter()
-                .map(|x| qv(*x, "N*m"))
-                .collect()
-        },
+        |t: &mut SteTab| -> Array { t.table.ste.torques.iter().map(|x| qv(*x, "N*m")).collect() },
     );
     def(engine, "k_at", &["t: &mut ste_table", "torque: quantity (Nm)", "series"],
         "Mesh stiffness over mesh phase at `torque` (a torque), interpolated linearly between rows (N/m).",

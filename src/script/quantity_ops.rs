@@ -340,7 +340,11 @@ pub fn register(engine: &mut Engine) {
             if q.dim == Dim::ANGLE {
                 Ok(f(q.value))
             } else {
-                Err(format!("{name} takes an angle (e.g. 20*deg), got {} ({q})", q.dim.describe()).into())
+                Err(format!(
+                    "{name} takes an angle (e.g. 20*deg), got {} ({q})",
+                    q.dim.describe()
+                )
+                .into())
             }
         });
     }
