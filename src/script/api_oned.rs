@@ -3,9 +3,10 @@
 
 use super::api_ste::{Ste, SteTab};
 use super::api_sweep::torque_of;
-use super::args::{count, engine_err, fail, floats, num, type_of, Opts, RResult};
-use super::{def, getter, run_control, warn_call, Ctx};
+use super::args::{count, engine_err, fail, num, qfloats, qnum, type_of, Opts, RResult};
+use super::{def, qgetters, run_control, warn_call, Ctx, QRow};
 use crate::geometry::Pair;
+use crate::quantity::Quantity;
 use crate::series::fmt_num;
 use crate::solve::friction::{ToothFriction, DEFAULT_BAND};
 use crate::solve::oned::{
@@ -32,7 +33,8 @@ pub struct OnedRun {
 pub struct Steady(pub Arc<SteadyResults>);
 
 /// Mesh stiffness from a script value: an STE (its k over phase), an STE table (k(φ, T)), a
-/// number (N/m) or `#{ phase: [...], k: [...] }`. Also returns the STE table when there is one.
+/// stiffness (a quantity, e.g. `3e8*N_per_m`) or `#{ phase: [fractions], k: [stiffnesses] }`.
+/// Also returns the STE table when there is one.
 pub fn stiffness_of(v: &Dynamic, what: &str) -> RResult<(MeshStiffness, Option<PhaseTable>)> {
     if let Some(s) = v.read_lock::<Ste>() {
         let r = &s.result;
@@ -47,35 +49,31 @@ pub fn stiffness_of(v: &Dynamic, what: &str) -> RResult<(MeshStiffness, Option<P
         ));
     }
     if let Some(m) = v.read_lock::<Map>() {
-        let o = Opts::new(what, &m, &["phase", "k"])?;
-        let (Some(p), Some(k)) = (o.get("phase"), o.get("k")) else {
-            return fail(format!("{what}: a stiffness map needs `phase` (fractions of a mesh period in [0, 1)) and `k` (N/m)"));
+        let o = Opts::new(what, &m, &["phase", "k [N_per_m]"])?;
+        let (Some(p), Some(k)) = (o.floats("phase")?, o.floats("k")?) else {
+            return fail(format!("{what}: a stiffness map needs `phase` (fractions of a mesh period in [0, 1)) and `k` (stiffnesses, e.g. [3e8*N_per_m, 2e8*N_per_m])"));
         };
-        let (p, k) = (
-            floats(p, &format!("{what}: phase"))?,
-            floats(k, &format!("{what}: k"))?,
-        );
         let row = PhaseTable::resample(&p, &k, p.len().max(64)).map_err(engine_err)?;
         return Ok((
             MeshStiffness::Table(PhaseTable::single(row).map_err(engine_err)?),
             None,
         ));
     }
-    if v.is_float() || v.is_int() {
-        return Ok((MeshStiffness::Constant(num(v, what)?), None));
+    if v.is_float() || v.is_int() || v.is::<Quantity>() {
+        return Ok((MeshStiffness::Constant(qnum(v, what, "N_per_m")?), None));
     }
-    fail(format!("{what}: give an STE (pair.ste(…)), an STE table, a number (N/m) or #{{ phase, k }}; got {}", type_of(v)))
+    fail(format!("{what}: give an STE (pair.ste(…)), an STE table, a stiffness (e.g. 3e8*N_per_m) or #{{ phase, k }}; got {}", type_of(v)))
 }
 
 const ONED_OPTIONS: &[&str] = &[
-    "inertia1",
-    "inertia2",
-    "torque",
+    "inertia1 [kg*m**2]",
+    "inertia2 [kg*m**2]",
+    "torque [Nm]",
     "damping_ratio",
-    "damping",
-    "backlash",
-    "stiffness",
-    "back_stiffness",
+    "damping [Ns_per_m]",
+    "backlash [um]",
+    "stiffness [N_per_m]",
+    "back_stiffness [N_per_m]",
     "excitation",
     "ste",
     "law",
@@ -90,7 +88,7 @@ pub fn friction_of(pair: &Pair, v: &Dynamic, what: &str) -> RResult<ToothFrictio
         let o = Opts::new(what, &m, &["mu", "band"])?;
         f.mu = o.req_f64("mu")?;
         f.band = o.f64_or("band", DEFAULT_BAND)?;
-    } else if v.is_float() || v.is_int() {
+    } else if v.is_float() || v.is_int() || v.is::<Quantity>() {
         f.mu = num(v, what)?;
     } else {
         return fail(format!(
@@ -107,7 +105,7 @@ pub fn friction_of(pair: &Pair, v: &Dynamic, what: &str) -> RResult<ToothFrictio
 pub fn model_of(pair: &Pair, map: &Map) -> RResult<OnedModel> {
     let o = Opts::new("oned", map, ONED_OPTIONS)?;
     let Some(kv) = o.get("stiffness") else {
-        return fail("oned: option `stiffness` is required: an STE (pair.ste(#{ torque })), an STE table, a number (N/m) or #{ phase, k }");
+        return fail("oned: option `stiffness` is required: an STE (pair.ste(#{ torque })), an STE table, a stiffness (e.g. 3e8*N_per_m) or #{ phase, k }");
     };
     let (mut stiffness, ste_from_k) = stiffness_of(kv, "oned: stiffness")?;
     let back_stiffness = o
@@ -131,14 +129,16 @@ pub fn model_of(pair: &Pair, map: &Map) -> RResult<OnedModel> {
         Some(v) => torque_of(v, "oned: torque")?,
         None => match kv.read_lock::<Ste>() {
             Some(s) => TorqueProfile::Constant(s.result.torque),
-            None => return fail("oned: option `torque` (N·m, or a torque profile) is required"),
+            None => return fail(
+                "oned: option `torque` (a torque, e.g. 100*Nm, or a torque profile) is required",
+            ),
         },
     };
     let damping = match (o.f64("damping_ratio")?, o.f64("damping")?) {
         (Some(z), None) => Damping::Ratio(z),
         (None, Some(c)) => Damping::Constant(c),
         (None, None) => Damping::Ratio(0.05),
-        _ => return fail("oned: give `damping_ratio` (–) or `damping` (N·s/m), not both"),
+        _ => return fail("oned: give `damping_ratio` (–) or `damping` (a damping coefficient, e.g. 500*Ns_per_m), not both"),
     };
     let law = law_of(&o, pair, kv, ste.as_ref(), &torque, &mut stiffness)?;
     let model = OnedModel {
@@ -190,7 +190,7 @@ fn law_of(
         None | Some("secant") => Ok(MeshLaw::Secant),
         Some("fdf") => match ste {
             Some(t) => Ok(MeshLaw::Fdf(ForceDeflection::new(t, rb).map_err(engine_err)?)),
-            None => fail("oned: law \"fdf\" needs an STE table over 2 or more torques as `stiffness` or `ste`, e.g. pair.ste_table(#{ torques: [25, 50, 100, 200] })"),
+            None => fail("oned: law \"fdf\" needs an STE table over 2 or more torques as `stiffness` or `ste`, e.g. pair.ste_table(#{ torques: [25*Nm, 50*Nm, 100*Nm, 200*Nm] })"),
         },
         Some("tangent") => {
             if let Some(s) = kv.read_lock::<Ste>() {
@@ -285,7 +285,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     engine.register_type_with_name::<Steady>("steady_results");
     let c = Arc::clone(ctx);
     def(engine, "oned", &["pair: mesh", "opts: map", "oned"],
-        "The paper's 1D model (eq. 3) of `pair`: #{ stiffness (STE, STE table, N/m or #{ phase, k }; required), torque (N·m or profile; default the STE's), inertia1, inertia2 (kg·m²; default the gear blanks), damping_ratio (–, default 0.05) | damping (N·s/m), backlash (m, total; default the pair's), back_stiffness, excitation \"parametric\" | \"ste\" | \"both\", ste, law \"secant\" (eq. 4 k = T/(STE·r_b1), default) | \"tangent\" (dF/dδ at the initial torque) | \"fdf\" (force–deflection law of an STE table over torques, THEORY.md §A.9), friction (Coulomb μ on the drive flanks, 0–1, warned above 0.3; or #{ mu, band (sign change at the pitch point, base pitches, default 0.01) }; default none) }.",
+        "The paper's 1D model (eq. 3) of `pair`: #{ stiffness (STE, STE table, a stiffness e.g. 3e8*N_per_m, or #{ phase (fractions of a mesh period), k (stiffnesses) }; required), torque (a torque e.g. 100*Nm, or a profile; default the STE's), inertia1, inertia2 (moments of inertia, e.g. 0.002*kg*m**2; default the gear blanks), damping_ratio (–, default 0.05) | damping (a damping coefficient, e.g. 500*Ns_per_m), backlash (a length, total, e.g. 50*um; default the pair's), back_stiffness, excitation \"parametric\" | \"ste\" | \"both\", ste, law \"secant\" (eq. 4 k = T/(STE·r_b1), default) | \"tangent\" (dF/dδ at the initial torque) | \"fdf\" (force–deflection law of an STE table over torques, THEORY.md §A.9), friction (Coulomb μ on the drive flanks, 0–1, warned above 0.3; or #{ mu, band (sign change at the pitch point, base pitches, default 0.01) }; default none) }.",
         move |nc: NativeCallContext, pair: Pair, map: Map| -> RResult<OnedModel> {
             let m = model_of(&pair, &map)?;
             // A friction coefficient above lubricated steel's range is warned at this line.
@@ -294,46 +294,15 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             }
             Ok(m)
         });
-    getter(
-        engine,
-        "oned",
-        "equivalent_mass",
-        "number",
-        "Equivalent mass m_eq = I1 I2/(I1 r_b2² + I2 r_b1²) (kg).",
-        |m: &mut OnedModel| m.equivalent_mass(),
-    );
-    getter(
-        engine,
-        "oned",
-        "natural_frequency",
-        "number",
-        "Mesh natural frequency √(k̄/m_eq)/2π with the mean stiffness (Hz).",
-        |m: &mut OnedModel| m.natural_frequency(),
-    );
-    getter(
-        engine,
-        "oned",
-        "mean_stiffness",
-        "number",
-        "Mean drive-flank mesh stiffness at the initial torque (N/m).",
-        |m: &mut OnedModel| m.mean_stiffness(),
-    );
-    getter(
-        engine,
-        "oned",
-        "damping_coefficient",
-        "number",
-        "Viscous mesh damping c (N·s/m).",
-        |m: &mut OnedModel| m.damping_coefficient(),
-    );
-    getter(
-        engine,
-        "oned",
-        "resonance_speed",
-        "number",
-        "Pinion speed whose mesh frequency equals f_n (rad/s).",
-        |m: &mut OnedModel| m.natural_frequency() * 2.0 * std::f64::consts::PI / m.teeth1 as f64,
-    );
+    #[rustfmt::skip]
+    let numbers: [QRow<OnedModel>; 5] = [
+        ("equivalent_mass", "kg", "Equivalent mass m_eq = I1 I2/(I1 r_b2² + I2 r_b1²) (kg).", |m| m.equivalent_mass()),
+        ("natural_frequency", "Hz", "Mesh natural frequency √(k̄/m_eq)/2π with the mean stiffness (Hz).", |m| m.natural_frequency()),
+        ("mean_stiffness", "N/m", "Mean drive-flank mesh stiffness at the initial torque (N/m).", |m| m.mean_stiffness()),
+        ("damping_coefficient", "N*s/m", "Viscous mesh damping c (N·s/m).", |m| m.damping_coefficient()),
+        ("resonance_speed", "rad/s", "Pinion speed whose mesh frequency equals f_n (a rotation speed, prints in rpm).", |m| m.natural_frequency() * 2.0 * std::f64::consts::PI / m.teeth1 as f64),
+    ];
+    qgetters(engine, "oned", &numbers);
     let c = Arc::clone(ctx);
     def(engine, "simulate", &["model: &mut oned", "sweep: sweep", "oned_results"],
         "Integrate the 1D model through a speed sweep (Newmark average acceleration, exact backlash branch solve, 32 steps per mesh period at the top speed).",
@@ -344,12 +313,12 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         move |nc: NativeCallContext, m: &mut OnedModel, sweep: SpeedProfile, o: Map| run(&c, &nc, m, &sweep, &o));
     let c = Arc::clone(ctx);
     def(engine, "steady", &["model: oned", "speeds: array", "opts: map", "steady_results"],
-        "Steady-state response at each pinion speed (rad/s) in the order given, each continuing from the previous state (sweep up then down to see jumps): #{ settle_cycles (default 200), measure_cycles (default 50), steps_per_mesh (default 64) }.",
+        "Steady-state response at each pinion speed (rotation speeds, e.g. [1000*rpm, 2000*rpm]) in the order given, each continuing from the previous state (sweep up then down to see jumps): #{ settle_cycles (default 200), measure_cycles (default 50), steps_per_mesh (default 64) }.",
         move |nc: NativeCallContext, m: OnedModel, speeds: Dynamic, o: Map| -> RResult<Steady> {
             let o = Opts::new("steady", &o, &["settle_cycles", "measure_cycles", "steps_per_mesh"])?;
-            let speeds = floats(&speeds, "steady: speeds")?;
+            let speeds = qfloats(&speeds, "steady: speeds", "rpm")?;
             if speeds.is_empty() {
-                return fail("steady: `speeds` is empty; give at least one pinion speed (rad/s), e.g. linspace(1000*rpm, 5000*rpm, 21)");
+                return fail("steady: `speeds` is empty; give at least one pinion speed, e.g. linspace(1000*rpm, 5000*rpm, 21)");
             }
             let settle = o.get("settle_cycles").map(|v| count(v, "steady: settle_cycles", 0)).transpose()?.unwrap_or(200);
             let measure = o.get("measure_cycles").map(|v| count(v, "steady: measure_cycles", 1)).transpose()?.unwrap_or(50);
@@ -411,7 +380,7 @@ mod tests {
         let (r, _) = run(
             "neg",
             &format!(
-                "{PAIR}let m = oned(pr, #{{ stiffness: 3e8, torque: 100, friction: -0.1 }});\n"
+                "{PAIR}let m = oned(pr, #{{ stiffness: 3e8*N_per_m, torque: 100*Nm, friction: -0.1 }});\n"
             ),
         );
         let e = r.unwrap_err();
@@ -422,7 +391,7 @@ mod tests {
         // μ = 0.4 runs, warned at line 4 with the loss it causes.
         let (r, w) = run(
             "warn",
-            &format!("{PAIR}let m = oned(pr, #{{ stiffness: 3e8, torque: 100, friction: #{{ mu: 0.4 }} }});\n"),
+            &format!("{PAIR}let m = oned(pr, #{{ stiffness: 3e8*N_per_m, torque: 100*Nm, friction: #{{ mu: 0.4 }} }});\n"),
         );
         assert!(r.is_ok(), "{r:?}");
         assert!(
@@ -433,7 +402,7 @@ mod tests {
         // A run reports the loss and the friction work; μ = 0.05 gives no warning.
         let (r, w) = run(
             "ok",
-            &format!("{PAIR}let m = oned(pr, #{{ stiffness: 3e8, torque: 100, friction: 0.05 }});\nlet r = m.simulate(constant(1500*rpm, 0.05*s));\nassert(r.mesh_power_loss > 0.0 && r.mesh_power_loss < 0.02 * r.input_power, \"loss\");\nassert(r.friction_work != 0.0, \"work\");\n"),
+            &format!("{PAIR}let m = oned(pr, #{{ stiffness: 3e8*N_per_m, torque: 100*Nm, friction: 0.05 }});\nlet r = m.simulate(constant(1500*rpm, 0.05*s));\nassert(r.mesh_power_loss > 0.0 && r.mesh_power_loss < 0.02 * r.input_power, \"loss\");\nassert(r.friction_work != 0.0, \"work\");\n"),
         );
         assert!(r.is_ok(), "{r:?}");
         assert!(w.iter().all(|w| !w.contains("friction")), "{w:?}");

@@ -4,7 +4,8 @@
 use super::api_oned::{OnedRun, Steady};
 use super::api_series::Row;
 use super::args::{engine_err, fail, RResult};
-use super::{def, getter, warn_call, Ctx};
+use super::quantity_ops::qv;
+use super::{def, getter, qgetters, warn_call, Ctx, QRow};
 use crate::series::{fmt_num, Series};
 use crate::solve::oned::{OnedResults, Quantity, RunRecord, SteadyResults};
 use crate::units::RPM;
@@ -72,29 +73,34 @@ pub fn record_note(run: &RunRecord) -> String {
 }
 
 /// Getters of a run record shared by the 1D and 3D results on `type_name`: the energy audit
-/// (J; `energy_error` as a fraction), `step_note` and `diverged`.
+/// (energies as quantities in J; `energy_error` a plain fraction), `step_note` and `diverged`.
 pub fn register_record_getters<T: rhai::Variant + Clone>(
     engine: &mut Engine,
     type_name: &str,
     rec: fn(&T) -> &RunRecord,
 ) {
     type E = crate::solve::EnergyAudit;
-    type Field = (&'static str, &'static str, fn(&E) -> f64);
+    type Field = (&'static str, &'static str, &'static str, fn(&E) -> f64);
     #[rustfmt::skip]
     let numbers: [Field; 8] = [
-        ("input_work", "Work of the applied torque over the run (J).", |e| e.input_work),
-        ("dissipated", "Energy taken out by the dampers over the run (J).", |e| e.dissipated),
-        ("excitation_work", "Work of the mesh excitation: stiffness variation and STE motion (J).", |e| e.excitation_work),
-        ("friction_work", "Work of the tooth friction on the vibration over the run (J; 0 without `friction`).", |e| e.friction_work),
-        ("kinetic_energy", "Kinetic energy at the end of the run (J).", |e| e.kinetic),
-        ("elastic_energy", "Elastic energy of structure and meshes at the end of the run (J).", |e| e.elastic),
-        ("energy_swing", "Range of the kinetic plus elastic energy over the run (J).", |e| e.swing),
-        ("energy_error", "Residual of the energy balance as a fraction of the energy swing (1; warned above 0.01).", |e| e.energy_error),
+        ("input_work", "J", "Work of the applied torque over the run (J).", |e| e.input_work),
+        ("dissipated", "J", "Energy taken out by the dampers over the run (J).", |e| e.dissipated),
+        ("excitation_work", "J", "Work of the mesh excitation: stiffness variation and STE motion (J).", |e| e.excitation_work),
+        ("friction_work", "J", "Work of the tooth friction on the vibration over the run (J; 0 without `friction`).", |e| e.friction_work),
+        ("kinetic_energy", "J", "Kinetic energy at the end of the run (J).", |e| e.kinetic),
+        ("elastic_energy", "J", "Elastic energy of structure and meshes at the end of the run (J).", |e| e.elastic),
+        ("energy_swing", "J", "Range of the kinetic plus elastic energy over the run (J).", |e| e.swing),
+        ("energy_error", "", "Residual of the energy balance as a fraction of the energy swing (1; warned above 0.01).", |e| e.energy_error),
     ];
-    for (name, doc, f) in numbers {
-        getter(engine, type_name, name, "number", doc, move |r: &mut T| {
-            f(&rec(r).energy)
-        });
+    for (name, unit, doc, f) in numbers {
+        getter(
+            engine,
+            type_name,
+            name,
+            &super::qtype(unit),
+            doc,
+            move |r: &mut T| qv(f(&rec(r).energy), unit),
+        );
     }
     getter(
         engine,
@@ -278,24 +284,23 @@ fn register_run_series(engine: &mut Engine) {
     );
 }
 
-/// The summary of a 1D run: forces (N), shares (0–1), natural frequency (Hz), the run record.
+/// The summary of a 1D run: forces (N), shares (0–1), natural frequency (Hz), the run record;
+/// dimensioned numbers come back as quantities.
 fn register_run_summary(engine: &mut Engine) {
     #[rustfmt::skip]
-    let numbers: [Row<OnedRun, f64>; 10] = [
-        ("dynamic_factor", "Largest total mesh force / static force (–).", |r| r.results.dynamic_factor),
-        ("static_force", "Static mesh force T/r_b1 (N).", |r| r.results.static_force),
-        ("max_force", "Largest total mesh force (N).", |r| r.results.max_force),
-        ("min_force", "Smallest total mesh force (N).", |r| r.results.min_force),
-        ("contact_loss_share", "Share of time without contact (0–1).", |r| r.results.contact_loss_share),
-        ("back_contact_share", "Share of time in back-flank contact (0–1).", |r| r.results.back_contact_share),
-        ("natural_frequency", "Mesh natural frequency at the initial torque (Hz).", |r| r.results.natural_frequency),
-        ("step", "Time step (s).", |r| r.results.run.step),
-        ("mesh_power_loss", "Mean mesh power loss of the tooth friction over the run (W; 0 without `friction`).", |r| r.results.mesh_power_loss),
-        ("input_power", "Mean input power T·ω1 over the run (W; computed with `friction`, else 0).", |r| r.results.input_power),
+    let numbers: [QRow<OnedRun>; 10] = [
+        ("dynamic_factor", "", "Largest total mesh force / static force (–).", |r| r.results.dynamic_factor),
+        ("static_force", "N", "Static mesh force T/r_b1 (N).", |r| r.results.static_force),
+        ("max_force", "N", "Largest total mesh force (N).", |r| r.results.max_force),
+        ("min_force", "N", "Smallest total mesh force (N).", |r| r.results.min_force),
+        ("contact_loss_share", "", "Share of time without contact (0–1).", |r| r.results.contact_loss_share),
+        ("back_contact_share", "", "Share of time in back-flank contact (0–1).", |r| r.results.back_contact_share),
+        ("natural_frequency", "Hz", "Mesh natural frequency at the initial torque (Hz).", |r| r.results.natural_frequency),
+        ("step", "s", "Time step (s).", |r| r.results.run.step),
+        ("mesh_power_loss", "W", "Mean mesh power loss of the tooth friction over the run (W; 0 without `friction`).", |r| r.results.mesh_power_loss),
+        ("input_power", "W", "Mean input power T·ω1 over the run (W; computed with `friction`, else 0).", |r| r.results.input_power),
     ];
-    for (name, doc, f) in numbers {
-        getter(engine, "oned_results", name, "number", doc, f);
-    }
+    qgetters(engine, "oned_results", &numbers);
     getter(
         engine,
         "oned_results",

@@ -3,17 +3,22 @@
 //! `order_signal`. Argument conversion only; the analysis is [`crate::signal::order`] and
 //! [`crate::signal::envelope`].
 //!
-//! Every analysis needs the shaft angle, from exactly one reference: `speed` (a rad/s series
-//! over s, or one number for a constant speed), `angle` (a rad series over s) or `phase` (a
-//! mesh-phase series in cycles, wrapped or not) with `teeth`. Speeds come back in rad/s.
+//! Every analysis needs the shaft angle, from exactly one reference: `speed` (a speed series
+//! over s, or one constant speed as a quantity, `1500*rpm`), `angle` (an angle series over s)
+//! or `phase` (a mesh-phase series in cycles, wrapped or not) with `teeth`. Series come back
+//! over speed in rad/s (their unit text says so); orders, teeth and cycle counts are plain.
 
 use super::api_plot::save_bytes;
 use super::api_series::to_series;
 use super::api_series::Row;
-use super::api_signal::{heat_opts, series_of, sig_err, spectral, speed_series, PICTURE, SPECTRAL};
+use super::api_signal::{
+    heat_opts, series_in, series_of, sig_err, spectral, speed_series, PICTURE, SPECTRAL,
+};
 use super::args::{count, fail, floats, num, Opts, RResult};
+use super::quantity_ops::{measure, unit_q};
 use super::{def, getter, Ctx};
 use crate::plot::heatmap::HeatmapOptions;
+use crate::quantity::{Dim, Quantity};
 use crate::series::{fmt_num, Series};
 use crate::signal::envelope::{envelope, Envelope, Statistic};
 use crate::signal::order::{order_map, track_orders, OrderMap, OrderParams};
@@ -58,11 +63,15 @@ impl RefOwned {
             .filter(|k| o.has(k))
             .collect();
         let (Some(v), [key]) = (given.first().and_then(|k| o.get(k)), &given[..]) else {
-            return fail(format!("{func}: give exactly one reference: `speed` (rad/s series or number), `angle` (rad series) or `phase` (mesh cycles series, with `teeth`); got {}", if given.is_empty() { "none".into() } else { given.join(", ") }));
+            return fail(format!("{func}: give exactly one reference: `speed` (a speed series, or a constant speed e.g. 1500*rpm), `angle` (an angle series) or `phase` (mesh cycles series, with `teeth`); got {}", if given.is_empty() { "none".into() } else { given.join(", ") }));
         };
         Ok(match *key {
             "speed" => RefOwned::Speed(speed_series(v, signal, func)?),
-            "angle" => RefOwned::Angle(to_series(v, &format!("{func}: angle"))?),
+            "angle" => RefOwned::Angle(series_in(
+                &to_series(v, &format!("{func}: angle"))?,
+                Dim::ANGLE,
+                &format!("{func}: angle"),
+            )?),
             _ => match o.f64("teeth")? {
                 Some(z) => RefOwned::Phase(to_series(v, &format!("{func}: phase"))?, z),
                 None => return fail(format!("{func}: a `phase` reference needs `teeth`, the tooth count of the gear whose mesh phase it is")),
@@ -82,7 +91,7 @@ impl RefOwned {
     }
 }
 
-const REFERENCE: &[&str] = &["speed", "angle", "phase", "teeth"];
+const REFERENCE: &[&str] = &["speed [rpm]", "angle", "phase", "teeth"];
 const ORDER: &[&str] = &["revolutions", "overlap", "samples_per_rev"];
 
 fn order_params(o: &Opts, func: &str) -> RResult<OrderParams> {
@@ -180,14 +189,15 @@ fn envelope_of(s: &Series, map: &Map) -> RResult<Env> {
 }
 
 fn synth(speed: &Series, map: &Map) -> RResult<Series> {
+    let speed = &series_in(speed, Dim::SPEED, "order_signal: speed")?;
     let o = Opts::new(
         "order_signal",
         map,
         &[
-            "sample_rate",
+            "sample_rate [Hz]",
             "orders",
             "amplitudes",
-            "phases",
+            "phases [deg]",
             "offset",
             "name",
             "unit",
@@ -202,10 +212,9 @@ fn synth(speed: &Series, map: &Map) -> RResult<Series> {
         Some(a) => floats(a, "order_signal: amplitudes")?,
         None => vec![1.0; orders.len()],
     };
-    let phases = match o.get("phases") {
-        Some(p) => floats(p, "order_signal: phases")?,
-        None => vec![0.0; orders.len()],
-    };
+    let phases = o
+        .floats("phases")?
+        .unwrap_or_else(|| vec![0.0; orders.len()]);
     if amps.len() != orders.len() || phases.len() != orders.len() {
         return fail(format!(
             "order_signal: {} orders but {} amplitudes and {} phases; give one of each per order",
@@ -248,6 +257,7 @@ fn against_rpm(s: &Series, speed: Option<&Series>) -> RResult<Series> {
             s.x.iter().map(|w| w / RPM).collect()
         }
         Some(sp) => {
+            let sp = &series_in(sp, Dim::SPEED, "against_rpm: speed")?;
             if sp.len() < 2
                 || sp
                     .x
@@ -297,7 +307,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
 /// `order_track(signal, #{ … })`.
 fn register_order_tracks(engine: &mut Engine) {
     def(engine, "order_track", &["signal: series", "opts: map", "array"],
-        "Amplitude of each order against shaft speed (angle-domain, exact orders): an array of series over speed (rad/s), or time (s) with x: \"time\". #{ orders (required, multiples of the shaft speed), speed (rad/s series or number) | angle (rad series) | phase (mesh cycles series) + teeth, revolutions (block length, default 8), overlap (default 0.5), window, kind \"amplitude\"|\"rms\"|\"power\", db, remove_mean }.",
+        "Amplitude of each order against shaft speed (angle-domain, exact orders): an array of series over speed (rad/s), or time (s) with x: \"time\". #{ orders (required, multiples of the shaft speed), speed (a speed series, or a constant speed e.g. 1500*rpm) | angle (an angle series) | phase (mesh cycles series) + teeth, revolutions (block length, default 8), overlap (default 0.5), window, kind \"amplitude\"|\"rms\"|\"power\", db, remove_mean }.",
         |s: Series, map: Map| tracks(&s, &map));
 }
 
@@ -365,7 +375,7 @@ fn register_order_maps(engine: &mut Engine, ctx: &Ctx) {
 /// `envelope(signal, #{ … })` and the per-cycle statistics, `dynamic_factor`, `to_csv`.
 fn register_envelopes(engine: &mut Engine, ctx: &Ctx) {
     def(engine, "envelope", &["signal: series", "opts: map", "envelope"],
-        "Max, min, mean and RMS per mesh cycle or revolution against speed: #{ speed (rad/s series or number) | angle (rad series) | phase (mesh cycles series) + teeth, cycles_per_rev (default teeth = mesh cycles, else 1 = revolutions) }.",
+        "Max, min, mean and RMS per mesh cycle or revolution against speed: #{ speed (a speed series, or a constant speed e.g. 1500*rpm) | angle (an angle series) | phase (mesh cycles series) + teeth, cycles_per_rev (default teeth = mesh cycles, else 1 = revolutions) }.",
         |s: Series, map: Map| envelope_of(&s, &map));
     #[rustfmt::skip]
     let stats = [
@@ -409,10 +419,10 @@ fn register_envelopes(engine: &mut Engine, ctx: &Ctx) {
         "Time of each cycle's mid-angle (s over speed in rad/s).",
         |e: &mut Env| series_of("time", "s", "speed", "rad/s", &e.0.speed, e.0.time.clone()),
     );
-    def(engine, "dynamic_factor", &["e: &mut envelope", "static: number", "series"],
-        "Per-cycle max over the static value (dimensionless over speed in rad/s), e.g. dynamic over static mesh force.",
+    def(engine, "dynamic_factor", &["e: &mut envelope", "static: quantity (unit of the signal)", "series"],
+        "Per-cycle max over the static value (dimensionless over speed in rad/s), e.g. dynamic over static mesh force: `static` has the signal's dimension (e.g. r.static_force for a force in N), a plain number for a signal without a unit.",
         |e: &mut Env, st: Dynamic| -> RResult<Series> {
-            let v = e.0.dynamic_factor(num(&st, "dynamic_factor: static")?).map_err(sig_err("dynamic_factor"))?;
+            let v = e.0.dynamic_factor(static_value(&st, &e.0.unit)?).map_err(sig_err("dynamic_factor"))?;
             Ok(series_of(&format!("{} dynamic factor", e.0.name), "", "speed", "rad/s", &e.0.speed, v))
         });
     let c = Arc::clone(ctx);
@@ -425,23 +435,33 @@ fn register_envelopes(engine: &mut Engine, ctx: &Ctx) {
             save_bytes(&c, path, text.as_bytes())
         });
     engine.register_fn("to_string", |e: &mut Env| {
-        format!("envelope of `{}`: {} cycles ({} per revolution), speed {} … {} rad/s; max {} {u}, rms {} … {} {u}",
+        let speed = |w: Option<&f64>| Quantity::new(w.copied().unwrap_or(f64::NAN), Dim::SPEED);
+        format!("envelope of `{}`: {} cycles ({} per revolution), speed {} … {}; max {} {u}, rms {} … {} {u}",
             e.0.name, e.0.len(), fmt_num(e.0.cycles_per_rev),
-            fmt_num(e.0.speed.first().copied().unwrap_or(f64::NAN)), fmt_num(e.0.speed.last().copied().unwrap_or(f64::NAN)),
+            speed(e.0.speed.first()), speed(e.0.speed.last()),
             fmt_num(e.0.max.iter().copied().fold(f64::NAN, f64::max)),
             fmt_num(e.0.rms.iter().copied().fold(f64::NAN, f64::min)), fmt_num(e.0.rms.iter().copied().fold(f64::NAN, f64::max)), u = e.0.unit)
     });
 }
 
+/// The static value of `dynamic_factor` in the unit the envelope's samples are stated in
+/// (`unit`, e.g. "N" or "µm"): a quantity of that unit's dimension, a plain number when the
+/// signal has no unit of the table (THEORY.md §H: the per-cycle maximum over the static value).
+fn static_value(v: &Dynamic, unit: &str) -> RResult<f64> {
+    let u = unit_q(unit);
+    let x = measure(v, "dynamic_factor: static", u.dim)?;
+    Ok(x / u.value)
+}
+
 /// `order_signal(speed, #{ … })` and `against_rpm` for display.
 fn register_synthetic(engine: &mut Engine) {
     def(engine, "order_signal", &["speed: series", "opts: map", "series"],
-        "A synthetic test signal phase-locked to a shaft: offset + Σ a·sin(order·θ(t) + phase), θ the integral of the speed series (rad/s over s), sampled uniformly over its span. #{ sample_rate (Hz, required), orders, amplitudes (unit), phases (rad), offset, name, unit }.",
+        "A synthetic test signal phase-locked to a shaft: offset + Σ a·sin(order·θ(t) + phase), θ the integral of the speed series (a rotation speed over s), sampled uniformly over its span. #{ sample_rate (a frequency, e.g. 10*kHz; required), orders, amplitudes (plain numbers in `unit`), phases (angles, e.g. 90*deg; default 0), offset (plain, in `unit`), name, unit }.",
         |speed: Series, map: Map| synth(&speed, &map));
     def(engine, "against_rpm", &["s: series", "series"],
         "A series over speed in rad/s (an order track, an envelope) with its x converted to rpm, for display.",
         |s: Series| against_rpm(&s, None));
     def(engine, "against_rpm", &["s: series", "speed: series", "series"],
-        "A time series re-plotted against the shaft speed in rpm (speed: rad/s over s, interpolated at each sample time), for display.",
+        "A time series re-plotted against the shaft speed in rpm (speed: a speed series over s, interpolated at each sample time), for display.",
         |s: Series, speed: Series| against_rpm(&s, Some(&speed)));
 }

@@ -3,15 +3,20 @@
 //! `api_report`). Argument conversion only; the analysis is [`crate::signal`], the pictures
 //! [`crate::plot::heatmap`].
 //!
-//! SI in and out: time s, speed rad/s, frequency Hz, angle rad. Only the display axes of the
-//! saved pictures show rpm. A `speed` option takes a speed series (rad/s over s) or one number
-//! (a constant speed, rad/s).
+//! Quantities in and out (issue 15): times, frequencies and speeds are given with their units
+//! (`frame: 0.1*s`, `f_max: 5*kHz`, `speed: 1500*rpm`) and numbers come back as quantities;
+//! series stay SI (time s, speed rad/s, frequency Hz, angle rad) with their unit text. Only the
+//! display axes of the saved pictures show rpm. A `speed` option takes a speed series (its unit a
+//! rotation speed, rad/s or rpm) or one constant speed (a quantity, e.g. `1500*rpm`). Orders,
+//! overlaps, dB spans and picture ranges are plain numbers.
 
 use super::api_plot::save_bytes;
 use super::api_series::Row;
-use super::args::{count, fail, floats, num, type_of, Opts, RResult};
-use super::{def, getter, warn_call, Ctx};
+use super::args::{count, fail, floats, num, qnum, type_of, Opts, RResult};
+use super::quantity_ops::{qv_in, unit_q};
+use super::{def, getter, qgetters, warn_call, Ctx, QRow};
 use crate::plot::heatmap::{spectrogram_svg, HeatmapOptions};
+use crate::quantity::{Dim, Quantity};
 use crate::series::{fmt_num, Series};
 use crate::signal::alias::{aliased_orders, speed_history};
 use crate::signal::fft::{spectrum, SpectrumKind, SpectrumParams};
@@ -110,7 +115,13 @@ pub const PICTURE: &[&str] = &["title", "width", "height", "range", "span", "lev
 /// Spectral options shared by every analysis.
 pub const SPECTRAL: &[&str] = &["window", "kind", "db", "remove_mean"];
 const SPECTROGRAM: &[&str] = &[
-    "length", "frame", "overlap", "f_max", "orders", "speed", "x",
+    "length",
+    "frame [s]",
+    "overlap",
+    "f_max [Hz]",
+    "orders",
+    "speed [rpm]",
+    "x",
 ];
 
 /// Options `spectrogram` accepts.
@@ -118,18 +129,49 @@ pub fn spectrogram_keys() -> Vec<&'static str> {
     [SPECTROGRAM, SPECTRAL, PICTURE].concat()
 }
 
-/// A speed series, or a constant speed (rad/s) as a two-point series over `signal`'s span.
-pub fn speed_series(v: &Dynamic, signal: &Series, func: &str) -> RResult<Series> {
-    if let Some(s) = v.read_lock::<Series>() {
-        if let Some(i) = s.y.iter().position(|w| !(w.is_finite() && *w >= 0.0)) {
-            return fail(format!("{func}: speed is {} rad/s at t = {} s (sample {i}); the speed must be ≥ 0 rad/s and finite (a negative one is not taken as its absolute value: give the shaft's speed magnitude)", s.y[i], s.x[i]));
+/// `s` with its values in SI units of `dim` (a series stated in rpm or deg is scaled to rad/s
+/// or rad); a series whose unit is another dimension is refused naming both, one without a
+/// unit is taken as SI (`what` names the option, "order_map: speed").
+pub fn series_in(s: &Series, dim: Dim, what: &str) -> RResult<Series> {
+    let u = unit_q(&s.unit);
+    if u.dim == dim {
+        if u.value == 1.0 {
+            return Ok(s.clone());
         }
+        return Ok(Series {
+            unit: dim.si_symbol(),
+            y: Arc::new(s.y.iter().map(|y| y * u.value).collect()),
+            ..s.clone()
+        });
+    }
+    if u.dim.is_none() {
         return Ok(s.clone());
     }
-    let w = num(v, &format!("{func}: speed"))
-        .map_err(|_| format!("{func}: option `speed` must be a speed series (rad/s over s) or a number (rad/s), got {}", type_of(v)))?;
+    fail(format!(
+        "{what}: series `{}` is in {} ({}), but {} is expected",
+        s.name,
+        s.unit,
+        u.dim.describe(),
+        dim.describe()
+    ))
+}
+
+/// A speed series (its values in rad/s, or in the rotation-speed unit of its unit text), or a
+/// constant speed (a quantity, e.g. `1500*rpm`) as a two-point series over `signal`'s span.
+pub fn speed_series(v: &Dynamic, signal: &Series, func: &str) -> RResult<Series> {
+    if let Some(s) = v.read_lock::<Series>() {
+        let s = series_in(&s, Dim::SPEED, &format!("{func}: speed"))?;
+        if let Some(i) = s.y.iter().position(|w| !(w.is_finite() && *w >= 0.0)) {
+            return fail(format!("{func}: speed is {} at t = {} s (sample {i}); the speed must be ≥ 0 rpm and finite (a negative one is not taken as its absolute value: give the shaft's speed magnitude)", Quantity::new(s.y[i], Dim::SPEED), s.x[i]));
+        }
+        return Ok(s);
+    }
+    if !(v.is_float() || v.is_int() || v.is::<Quantity>()) {
+        return fail(format!("{func}: option `speed` must be a speed series (over time in s) or a constant rotation speed (e.g. 1500*rpm), got {}", type_of(v)));
+    }
+    let w = qnum(v, &format!("{func}: speed"), "rpm")?;
     if !(w.is_finite() && w > 0.0) {
-        return fail(format!("{func}: speed {w} rad/s must be positive and finite (> 0 rad/s); a negative speed is not taken as its absolute value"));
+        return fail(format!("{func}: speed {} must be positive and finite (> 0 rpm); a negative speed is not taken as its absolute value", Quantity::new(w, Dim::SPEED)));
     }
     let (t0, t1) = (
         signal.x.first().copied().unwrap_or(0.0),
@@ -146,7 +188,7 @@ pub fn make_spectrogram(signal: &Series, o: &Opts, func: &'static str) -> RResul
     let length = match (o.get("length"), o.f64("frame")?) {
         (Some(_), Some(_)) => {
             return fail(format!(
-                "{func}: give `length` (samples) or `frame` (s), not both"
+                "{func}: give `length` (samples) or `frame` (a time, e.g. 0.1*s), not both"
             ))
         }
         (Some(l), None) => FrameLength::Samples(count(l, &format!("{func}: length"), 1)?),
@@ -170,9 +212,10 @@ pub fn make_spectrogram(signal: &Series, o: &Opts, func: &'static str) -> RResul
     let speed = o.get("speed");
     if let Some(v) = speed {
         if let Some(s) = v.read_lock::<Series>() {
+            let s = series_in(&s, Dim::SPEED, &format!("{func}: speed"))?;
             sg = sg.with_speed(&s).map_err(sig_err(func))?;
         } else {
-            let w = num(v, &format!("{func}: speed"))?;
+            let w = qnum(v, &format!("{func}: speed"), "rpm")?;
             sg = sg.with_speed_fn(|_| w);
         }
     }
@@ -181,7 +224,7 @@ pub fn make_spectrogram(signal: &Series, o: &Opts, func: &'static str) -> RResul
         None if is_series => XAxis::Speed,
         None | Some("time") => XAxis::Time,
         Some("speed") if is_series => XAxis::Speed,
-        Some("speed") => return fail(format!("{func}: x: \"speed\" needs option `speed` as a speed series (rad/s over s); a constant speed cannot span an axis")),
+        Some("speed") => return fail(format!("{func}: x: \"speed\" needs option `speed` as a speed series (over time in s); a constant speed cannot span an axis")),
         Some(x) => return fail(format!("{func}: x \"{x}\" is unknown; use \"time\" or \"speed\"")),
     };
     let orders = match o.get("orders") {
@@ -189,7 +232,7 @@ pub fn make_spectrogram(signal: &Series, o: &Opts, func: &'static str) -> RResul
         Some(v) => floats(v, &format!("{func}: orders"))?,
     };
     if !orders.is_empty() && speed.is_none() {
-        return fail(format!("{func}: order lines need option `speed` (a speed series in rad/s over s, or a number in rad/s)"));
+        return fail(format!("{func}: order lines need option `speed` (a speed series over time in s, or a constant speed, e.g. 1500*rpm)"));
     }
     if let (XAxis::Speed, Some(w)) = (axis, sg.speed.as_deref()) {
         let up = w.first() <= w.last();
@@ -201,9 +244,9 @@ pub fn make_spectrogram(signal: &Series, o: &Opts, func: &'static str) -> RResul
             }
         }) {
             return fail(format!(
-                "{func}: a speed axis needs a speed that rises (or falls) through every frame, but it stalls or turns at {} s ({} rpm); use x: \"time\", or analyse the run-up part alone",
+                "{func}: a speed axis needs a speed that rises (or falls) through every frame, but it stalls or turns at {} s ({}); use x: \"time\", or analyse the run-up part alone",
                 fmt_num(sg.time[i]),
-                fmt_num(w[i] / crate::units::RPM)
+                Quantity::new(w[i], Dim::SPEED)
             ));
         }
     }
@@ -242,7 +285,17 @@ fn spectrum_of(s: &Series, map: &Map) -> RResult<(Series, Vec<String>)> {
     let o = Opts::new(
         "spectrum",
         map,
-        &[SPECTRAL, &["start", "end", "f_max", "orders", "speed"]].concat(),
+        &[
+            SPECTRAL,
+            &[
+                "start [s]",
+                "end [s]",
+                "f_max [Hz]",
+                "orders",
+                "speed [rpm]",
+            ],
+        ]
+        .concat(),
     )?;
     let (window, kind, db_reference, remove_mean) = spectral(&o, "spectrum")?;
     let p = SpectrumParams {
@@ -259,7 +312,7 @@ fn spectrum_of(s: &Series, map: &Map) -> RResult<(Series, Vec<String>)> {
         Some(v) => floats(v, "spectrum: orders")?,
     };
     let warnings = match o.get("speed") {
-        None if !orders.is_empty() => return fail("spectrum: `orders` need option `speed` (a speed series in rad/s over s, or a number in rad/s) to check them against the Nyquist frequency"),
+        None if !orders.is_empty() => return fail("spectrum: `orders` need option `speed` (a speed series over time in s, or a constant speed, e.g. 1500*rpm) to check them against the Nyquist frequency"),
         None => Vec::new(),
         Some(v) => {
             let profile = speed_series(v, s, "spectrum")?;
@@ -284,7 +337,12 @@ fn spectrum_of(s: &Series, map: &Map) -> RResult<(Series, Vec<String>)> {
             )
             .map_err(|e| e.to_string())?
         }
-        Some(f) => return fail(format!("spectrum: f_max {f} Hz must be above 0 Hz")),
+        Some(f) => {
+            return fail(format!(
+                "spectrum: f_max {} must be above 0 Hz",
+                Quantity::hz(f)
+            ))
+        }
     };
     Ok((sp, warnings))
 }
@@ -321,7 +379,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
 fn register_spectrograms(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "spectrogram", &["signal: series", "opts: map", "spectrogram"],
-        "Short-time FFT of a time series: #{ window \"hann\"|\"rectangular\"|\"hamming\"|\"blackman\"|\"flat_top\", length (samples, default 4096 or the largest power of two in the series) | frame (s), overlap (0–0.95, default 0.5), f_max (Hz), kind \"amplitude\"|\"rms\"|\"power\"|\"psd\", db (true = re 1 unit, or the reference), speed (rad/s series or number), orders ([multiples of shaft speed] drawn as lines \"28×\"; an order above the Nyquist frequency at some frame warns with the speed where it crosses and the sample rate that avoids it), x \"time\"|\"speed\" (default speed with a speed series), title, width, height (px), range [lo, hi], span (dB shown below the peak), levels }.",
+        "Short-time FFT of a time series: #{ window \"hann\"|\"rectangular\"|\"hamming\"|\"blackman\"|\"flat_top\", length (samples, default 4096 or the largest power of two in the series) | frame (a time, e.g. 0.1*s), overlap (0–0.95, default 0.5), f_max (a frequency, e.g. 5*kHz), kind \"amplitude\"|\"rms\"|\"power\"|\"psd\", db (true = re 1 unit, or the reference as a plain number in the signal's unit), speed (a speed series, or a constant speed e.g. 1500*rpm), orders ([multiples of shaft speed] drawn as lines \"28×\"; an order above the Nyquist frequency at some frame warns with the speed where it crosses and the sample rate that avoids it), x \"time\"|\"speed\" (default speed with a speed series), title, width, height (px), range [lo, hi], span (dB shown below the peak), levels }.",
         move |nc: NativeCallContext, s: Series, map: Map| -> RResult<Spectro> {
             let o = Opts::new("spectrogram", &map, &spectrogram_keys())?;
             let sg = make_spectrogram(&s, &o, "spectrogram")?;
@@ -351,7 +409,7 @@ fn register_spectrograms(engine: &mut Engine, ctx: &Ctx) {
 }
 
 /// The spectrogram's properties: frames, bins, resolution (Hz), frame length, hop, sample rate
-/// (Hz), unit, speed (rad/s).
+/// (Hz) as quantities, unit, speed (series in rad/s).
 fn register_spectrogram_properties(engine: &mut Engine) {
     #[rustfmt::skip]
     let counts: [Row<Spectro, INT>; 4] = [
@@ -364,13 +422,11 @@ fn register_spectrogram_properties(engine: &mut Engine) {
         getter(engine, "spectrogram", name, "int", doc, f);
     }
     #[rustfmt::skip]
-    let numbers: [Row<Spectro, f64>; 2] = [
-        ("resolution", "Bin width (Hz).", |s| s.sg.resolution()),
-        ("sample_rate", "Sample rate of the analysed series (Hz).", |s| s.sg.sample_rate),
+    let numbers: [QRow<Spectro>; 2] = [
+        ("resolution", "Hz", "Bin width (Hz).", |s| s.sg.resolution()),
+        ("sample_rate", "Hz", "Sample rate of the analysed series (Hz).", |s| s.sg.sample_rate),
     ];
-    for (name, doc, f) in numbers {
-        getter(engine, "spectrogram", name, "number", doc, f);
-    }
+    qgetters(engine, "spectrogram", &numbers);
     getter(
         engine,
         "spectrogram",
@@ -432,7 +488,7 @@ fn register_spectrogram_results(engine: &mut Engine) {
 fn register_spectra(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "spectrum", &["signal: series", "opts: map", "series"],
-        "One-sided FFT spectrum of a stretch of a time series, over frequency (Hz): #{ window (default \"hann\"; \"flat_top\" reads amplitudes within 0.1 % anywhere in a bin), kind \"amplitude\"|\"rms\"|\"power\"|\"psd\", start, end (s), db (true = re 1 unit, or the reference), f_max (Hz), remove_mean, orders ([multiples of shaft speed], with speed: rad/s series or number) — an order above the Nyquist frequency over the stretch warns with the speed where it crosses and the sample rate that avoids it }.",
+        "One-sided FFT spectrum of a stretch of a time series, over frequency (Hz): #{ window (default \"hann\"; \"flat_top\" reads amplitudes within 0.1 % anywhere in a bin), kind \"amplitude\"|\"rms\"|\"power\"|\"psd\", start, end (times, e.g. 0.2*s), db (true = re 1 unit, or the reference as a plain number in the signal's unit), f_max (a frequency, e.g. 5*kHz), remove_mean, orders ([multiples of shaft speed], with speed: a speed series or a constant speed e.g. 1500*rpm) — an order above the Nyquist frequency over the stretch warns with the speed where it crosses and the sample rate that avoids it }.",
         move |nc: NativeCallContext, s: Series, map: Map| -> RResult<Series> {
             let (sp, warnings) = spectrum_of(&s, &map)?;
             for w in warnings {
@@ -449,7 +505,7 @@ fn register_spectra(engine: &mut Engine, ctx: &Ctx) {
     );
     let c = Arc::clone(ctx);
     def(engine, "peak", &["s: series", "map"],
-        "The largest finite sample of a series and where it is: #{ x (unit of x, e.g. Hz for a spectrum), y (unit of the series), index }; NaN and ±inf samples are skipped, with a warning.",
+        "The largest finite sample of a series and where it is: #{ x (a quantity of the series' x unit, e.g. a frequency for a spectrum), y (a quantity of the series' unit; a plain number for dB or a unit outside the table), index }; NaN and ±inf samples are skipped, with a warning.",
         move |nc: NativeCallContext, s: Series| -> RResult<Map> {
             if let Some(w) = super::api_series::non_finite_note(&s) {
                 warn_call(&c, &nc, &w);
@@ -458,9 +514,136 @@ fn register_spectra(engine: &mut Engine, ctx: &Ctx) {
                 return fail(format!("peak: series `{}` has no finite sample", s.name));
             };
             let mut m = Map::new();
-            m.insert("x".into(), Dynamic::from_float(s.x[i]));
-            m.insert("y".into(), Dynamic::from_float(y));
+            m.insert("x".into(), qv_in(s.x[i], &s.x_unit));
+            m.insert("y".into(), qv_in(y, &s.unit));
             m.insert("index".into(), Dynamic::from_int(i as INT));
             Ok(m)
         });
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::script::{engine, Context};
+    use crate::series::Series;
+    use rhai::{Dynamic, Scope};
+    use std::sync::Arc;
+
+    /// Evaluate `src` with the speed series `sp` (1500 rpm for 1 s, stated in `unit`) in scope.
+    fn eval(src: &str, unit: &str, value: f64) -> Result<Dynamic, String> {
+        let mut c = Context::new(std::env::temp_dir(), std::env::temp_dir());
+        c.echo_warnings = false;
+        let ctx = Arc::new(c);
+        let e = engine(&ctx);
+        let mut scope = Scope::new();
+        let sp = Series::time("speed", unit, vec![0.0, 1.0], vec![value; 2]).unwrap();
+        scope.push("sp", sp);
+        e.eval_with_scope::<Dynamic>(&mut scope, src)
+            .map_err(|e| e.to_string())
+    }
+
+    const RAD_S: f64 = 1500.0 * std::f64::consts::TAU / 60.0;
+
+    #[test]
+    fn a_synthetic_order_peaks_at_order_times_shaft_frequency() {
+        // Order 20 at 1500 rpm (25 Hz) is a 500 Hz line (THEORY.md §H: f = order·n/60); the
+        // flat-top window's scalloping loss is below 0.1 % (its documented accuracy, see the
+        // `spectrum` doc line); 1 % allowed here.
+        let src =
+            "let s = order_signal(sp, #{ sample_rate: 4*kHz, orders: [20], amplitudes: [2.0] });
+                   let pk = peak(spectrum(s, #{ window: \"flat_top\" }));
+                   [pk.x / Hz, pk.y]";
+        for (unit, v) in [("rad/s", RAD_S), ("rpm", 1500.0)] {
+            let r = eval(src, unit, v).unwrap().cast::<rhai::Array>();
+            let (f, a) = (r[0].as_float().unwrap(), r[1].as_float().unwrap());
+            // One bin is 4000/4001 Hz wide: the line is read within one bin.
+            assert!((f - 500.0).abs() < 1.0, "{unit}: peak at {f} Hz");
+            assert!((a - 2.0).abs() < 0.02, "{unit}: amplitude {a}");
+        }
+    }
+
+    #[test]
+    fn signal_options_take_units_and_refuse_slips_with_the_fix() {
+        let e = eval(
+            "order_signal(sp, #{ sample_rate: 4000, orders: [20] })",
+            "rad/s",
+            RAD_S,
+        )
+        .unwrap_err();
+        assert!(
+            e.contains("order_signal: `sample_rate` is a frequency (Hz): write `4000*Hz`"),
+            "{e}"
+        );
+        let e = eval(
+            "let s = order_signal(sp, #{ sample_rate: 4*kHz, orders: [20] }); spectrogram(s, #{ speed: 1500, orders: [20] })",
+            "rad/s",
+            RAD_S,
+        )
+        .unwrap_err();
+        assert!(
+            e.contains("spectrogram: `speed` is a rotation speed (rad/s): write `1500*rpm`"),
+            "{e}"
+        );
+        let e = eval(
+            "order_signal(sp, #{ sample_rate: 4*kHz, orders: [20] })",
+            "N",
+            1.0,
+        )
+        .unwrap_err();
+        assert!(
+            e.contains("order_signal: speed: series `speed` is in N (force (N))")
+                && e.contains("rotation speed (rad/s) is expected"),
+            "{e}"
+        );
+        // The sample rate comes back as a frequency: 4001 samples over 1 s is 4 kHz exactly.
+        let r = eval(
+            "let s = order_signal(sp, #{ sample_rate: 4*kHz, orders: [20] }); let sg = spectrogram(s, #{ speed: 1500*rpm, frame: 0.25*s }); [sg.sample_rate / Hz, sg.resolution / Hz, sg.frame_length]",
+            "rad/s",
+            RAD_S,
+        )
+        .unwrap()
+        .cast::<rhai::Array>();
+        let fs = r[0].as_float().unwrap();
+        assert!((fs - 4000.0).abs() < 1e-6 * 4000.0, "{fs}");
+        // A 0.25 s frame at 4 kHz is 1000 samples (rounded by the engine to its frame rule);
+        // the bin width is fs / frame length.
+        let n = r[2].as_int().unwrap() as f64;
+        assert!((r[1].as_float().unwrap() - fs / n).abs() < 1e-9, "{r:?}");
+    }
+
+    #[test]
+    fn phases_are_angles_and_the_static_value_has_the_signal_dimension() {
+        // sin(0 + 90°) = 1: the first sample is offset + amplitude (closed form).
+        let s = eval(
+            "order_signal(sp, #{ sample_rate: 4*kHz, orders: [20], amplitudes: [2.0], phases: [90*deg], offset: 10.0, unit: \"N\" })",
+            "rad/s",
+            RAD_S,
+        )
+        .unwrap()
+        .cast::<Series>();
+        assert!((s.y[0] - 12.0).abs() < 1e-12, "{}", s.y[0]);
+        let e = eval(
+            "order_signal(sp, #{ sample_rate: 4*kHz, orders: [20], phases: [1.57] })",
+            "rad/s",
+            RAD_S,
+        )
+        .unwrap_err();
+        assert!(
+            e.contains("order_signal: `phases[0]`") && e.contains("write `1.57*deg`"),
+            "{e}"
+        );
+        // Per-cycle max (10 + 2) N over the static 10 N: 1.2 in every cycle (closed form).
+        let src = "let s = order_signal(sp, #{ sample_rate: 4*kHz, orders: [20], amplitudes: [2.0], offset: 10.0, unit: \"N\" });
+                   let e = envelope(s, #{ speed: sp, teeth: 20 });
+                   e.dynamic_factor(STATIC)";
+        let d = eval(&src.replace("STATIC", "10*N"), "rad/s", RAD_S)
+            .unwrap()
+            .cast::<Series>();
+        // The 200-sample cycle's samples straddle the crest: cos(π/200)-level error, < 1e-3.
+        assert!(d.y.iter().all(|v| (v - 1.2).abs() < 1e-3), "{:?}", d.y);
+        let e = eval(&src.replace("STATIC", "10"), "rad/s", RAD_S).unwrap_err();
+        assert!(
+            e.contains("dynamic_factor: `static` is a force (N): write `10*N`"),
+            "{e}"
+        );
+    }
 }

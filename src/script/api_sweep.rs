@@ -1,29 +1,39 @@
 //! Speed and torque profiles: `constant`, `runup`, `profile`, `torque_ramp`, `torque_table`
 //! (`crate::sweep`), used by the 1D and 3D run-ups.
 
-use super::args::{engine_err, fail, floats, num, type_of, RResult};
-use super::{def, getter, Ctx};
+use super::args::{engine_err, fail, qnum, type_of, RResult};
+use super::quantity_ops::qv;
+use super::{def, qgetters, Ctx, QRow};
 use crate::series::fmt_num;
 use crate::sweep::{SpeedProfile, TorqueProfile};
 use crate::units::RPM;
 use rhai::{Array, Dynamic, Engine};
 
-fn points(v: &Dynamic, what: &str) -> RResult<Vec<(f64, f64)>> {
+/// `[[t, value], …]` pairs in SI: each time a quantity in s, each value in `unit` ("rpm",
+/// "Nm"), the fix of an error written in those units.
+fn points(v: &Dynamic, what: &str, unit: &str) -> RResult<Vec<(f64, f64)>> {
     let Some(arr) = v.read_lock::<Array>() else {
         return fail(format!(
-            "{what}: points must be an array of [time, value] pairs, got {}",
+            "{what}: points must be an array of [time, value] pairs, e.g. [[0*s, 1000*{unit}], [1*s, 3000*{unit}]], got {}",
             type_of(v)
         ));
     };
     arr.iter()
         .enumerate()
         .map(|(i, p)| {
-            let xy = floats(p, &format!("{what}: point {i}"))?;
-            match xy.as_slice() {
-                [t, y] => Ok((*t, *y)),
-                _ => fail(format!(
+            let pair = p.read_lock::<Array>().map(|a| a.clone());
+            match pair.as_deref() {
+                Some([t, y]) => Ok((
+                    qnum(t, &format!("{what}: point {i} time"), "s")?,
+                    qnum(y, &format!("{what}: point {i} value"), unit)?,
+                )),
+                Some(xy) => fail(format!(
                     "{what}: point {i} must be [time, value], got {} numbers",
                     xy.len()
+                )),
+                None => fail(format!(
+                    "{what}: point {i} must be an array [time, value], got {}",
+                    type_of(p)
                 )),
             }
         })
@@ -67,12 +77,12 @@ pub fn sweep_summary(p: &SpeedProfile) -> String {
     }
 }
 
-/// A torque profile from a number or a `torque_profile` value.
+/// A torque profile from a torque (a quantity, e.g. `100*Nm`) or a `torque_profile` value.
 pub fn torque_of(v: &Dynamic, what: &str) -> RResult<TorqueProfile> {
     if let Some(t) = v.read_lock::<TorqueProfile>() {
         return Ok(t.clone());
     }
-    checked_torque(TorqueProfile::Constant(num(v, what)?))
+    checked_torque(TorqueProfile::Constant(qnum(v, what, "Nm")?))
 }
 
 /// Register the speed and torque profiles.
@@ -98,26 +108,26 @@ fn register_speed_profiles(engine: &mut Engine) {
     def(
         engine,
         "constant",
-        &["speed: number", "duration: number", "sweep"],
-        "Constant pinion speed (rad/s, e.g. 3000*rpm) for a duration (s).",
+        &["speed: quantity (rpm)", "duration: quantity (s)", "sweep"],
+        "Constant pinion speed (a rotation speed, e.g. 3000*rpm) for a duration (a time, e.g. 0.5*s).",
         |w: Dynamic, d: Dynamic| {
             checked(SpeedProfile::Constant {
-                speed: num(&w, "constant: speed")?,
-                duration: num(&d, "constant: duration")?,
+                speed: qnum(&w, "constant: speed", "rpm")?,
+                duration: qnum(&d, "constant: duration", "s")?,
             })
         },
     );
-    def(engine, "runup", &["from: number", "to: number", "duration: number", "sweep"],
-        "Constant-acceleration sweep of the pinion speed from `from` to `to` (rad/s) in `duration` (s); from > to is a coast-down.",
-        |a: Dynamic, b: Dynamic, d: Dynamic| checked(SpeedProfile::Runup { from: num(&a, "runup: from")?, to: num(&b, "runup: to")?, duration: num(&d, "runup: duration")? }));
+    def(engine, "runup", &["from: quantity (rpm)", "to: quantity (rpm)", "duration: quantity (s)", "sweep"],
+        "Constant-acceleration sweep of the pinion speed from `from` to `to` (rotation speeds, e.g. 1000*rpm) in `duration` (a time, e.g. 2*s); from > to is a coast-down.",
+        |a: Dynamic, b: Dynamic, d: Dynamic| checked(SpeedProfile::Runup { from: qnum(&a, "runup: from", "rpm")?, to: qnum(&b, "runup: to", "rpm")?, duration: qnum(&d, "runup: duration", "s")? }));
     def(
         engine,
         "profile",
         &["points: array", "sweep"],
-        "Piecewise-linear pinion speed through [[t (s), speed (rad/s)], …] starting at t = 0.",
+        "Piecewise-linear pinion speed through [[t (a time, e.g. 0*s), speed (a rotation speed, e.g. 1500*rpm)], …] starting at t = 0.",
         |p: Dynamic| {
             checked(SpeedProfile::Table {
-                points: points(&p, "profile")?,
+                points: points(&p, "profile", "rpm")?,
             })
         },
     );
@@ -129,17 +139,17 @@ fn register_torque_profiles(engine: &mut Engine) {
         engine,
         "torque_ramp",
         &[
-            "from: number",
-            "to: number",
-            "duration: number",
+            "from: quantity (Nm)",
+            "to: quantity (Nm)",
+            "duration: quantity (s)",
             "torque_profile",
         ],
-        "Input torque ramping linearly from `from` to `to` (N·m) over `duration` (s), then held.",
+        "Input torque ramping linearly from `from` to `to` (torques, e.g. 50*Nm) over `duration` (a time, e.g. 0.1*s), then held.",
         |a: Dynamic, b: Dynamic, d: Dynamic| {
             checked_torque(TorqueProfile::Ramp {
-                from: num(&a, "torque_ramp: from")?,
-                to: num(&b, "torque_ramp: to")?,
-                duration: num(&d, "torque_ramp: duration")?,
+                from: qnum(&a, "torque_ramp: from", "Nm")?,
+                to: qnum(&b, "torque_ramp: to", "Nm")?,
+                duration: qnum(&d, "torque_ramp: duration", "s")?,
             })
         },
     );
@@ -147,10 +157,10 @@ fn register_torque_profiles(engine: &mut Engine) {
         engine,
         "torque_table",
         &["points: array", "torque_profile"],
-        "Piecewise-linear input torque through [[t (s), torque (N·m)], …], held outside.",
+        "Piecewise-linear input torque through [[t (a time, e.g. 0*s), torque (e.g. 100*Nm)], …], held outside.",
         |p: Dynamic| {
             checked_torque(TorqueProfile::Table {
-                points: points(&p, "torque_table")?,
+                points: points(&p, "torque_table", "Nm")?,
             })
         },
     );
@@ -158,35 +168,20 @@ fn register_torque_profiles(engine: &mut Engine) {
 
 /// The sweep's properties and `speed_at(t)`.
 fn register_sweep_properties(engine: &mut Engine) {
-    getter(
-        engine,
-        "sweep",
-        "duration",
-        "number",
-        "Duration of the sweep (s).",
-        |p: &mut SpeedProfile| p.duration(),
-    );
-    getter(
-        engine,
-        "sweep",
-        "max_speed",
-        "number",
-        "Top pinion speed (rad/s).",
-        |p: &mut SpeedProfile| p.max_speed(),
-    );
-    getter(
-        engine,
-        "sweep",
-        "min_speed",
-        "number",
-        "Lowest pinion speed (rad/s).",
-        |p: &mut SpeedProfile| p.min_speed(),
-    );
+    #[rustfmt::skip]
+    let numbers: [QRow<SpeedProfile>; 3] = [
+        ("duration", "s", "Duration of the sweep (s).", |p| p.duration()),
+        ("max_speed", "rad/s", "Top pinion speed (a rotation speed, prints in rpm).", |p| p.max_speed()),
+        ("min_speed", "rad/s", "Lowest pinion speed (a rotation speed, prints in rpm).", |p| p.min_speed()),
+    ];
+    qgetters(engine, "sweep", &numbers);
     def(
         engine,
         "speed_at",
-        &["sweep: &mut sweep", "t: number", "number"],
-        "Pinion speed at time t (s) (rad/s).",
-        |p: &mut SpeedProfile, t: Dynamic| -> RResult<f64> { Ok(p.speed(num(&t, "speed_at: t")?)) },
+        &["sweep: &mut sweep", "t: quantity (s)", "quantity (rad/s)"],
+        "Pinion speed at time t (a time, e.g. 0.5*s), as a rotation speed (prints in rpm).",
+        |p: &mut SpeedProfile, t: Dynamic| -> RResult<Dynamic> {
+            Ok(qv(p.speed(qnum(&t, "speed_at: t", "s")?), "rad/s"))
+        },
     );
 }
