@@ -26,7 +26,7 @@ fn study(p) {
     #{ relief_um: p.relief / um, ste_ptp_um: ste.ptp / um, dynamic_factor: r.dynamic_factor }
 }
 
-let reliefs = [0.0, 3*um, 6*um, 9*um, 12*um];
+let reliefs = [0*um, 3*um, 6*um, 9*um, 12*um];
 let cases = doe_lib::grid(#{ relief: reliefs, torque: [design] });
 let rows = doe(cases, Fn("study"));
 print(doe_lib::table(rows, ["relief_um", "ste_ptp_um", "dynamic_factor"]));

@@ -87,13 +87,18 @@ pub fn unit_q(text: &str) -> Quantity {
     if t.is_empty() || t == "–" || t == "-" {
         return plain(1.0);
     }
-    crate::quantity::parse(&format!("1 {t}")).unwrap_or_else(|_| plain(1.0))
+    crate::quantity::parse(&format!("1 {}", per(t))).unwrap_or_else(|_| plain(1.0))
+}
+
+/// "1/m" as the parser reads it ("/m"): the SI texts of reciprocal dimensions start with 1.
+fn per(t: &str) -> &str {
+    t.strip_prefix('1').filter(|r| r.starts_with('/')).unwrap_or(t)
 }
 
 /// The dimension of a binding's declared unit text; the text must be made of table units
 /// (a wrong declaration is a bug of the binding, caught by the option-table test).
 pub fn unit_dim(text: &str) -> Dim {
-    match crate::quantity::parse(&format!("1 {}", text.trim())) {
+    match crate::quantity::parse(&format!("1 {}", per(text.trim()))) {
         Ok(q) => q.dim,
         Err(e) => panic!("binding declares unit `{text}`: {e}"),
     }
