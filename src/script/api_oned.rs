@@ -407,4 +407,103 @@ mod tests {
         assert!(r.is_ok(), "{r:?}");
         assert!(w.iter().all(|w| !w.contains("friction")), "{w:?}");
     }
+
+    #[test]
+    fn sweep_arguments_are_speeds_and_times_or_refused_with_the_fix() {
+        // speed_at of a constant-acceleration run-up at half time is the mean speed (closed
+        // form (n1 + n2)/2); exact in floating point up to one rounding.
+        let (r, _) = run(
+            "sweep",
+            "let sw = runup(1000*rpm, 3000*rpm, 2*s);\nassert(abs(sw.speed_at(1*s) - 2000*rpm) < 1e-9*rpm, \"mid\");\nassert(sw.duration == 2*s && sw.max_speed == 3000*rpm, \"props\");\nlet p = profile([[0*s, 500*rpm], [1*s, 1500*rpm]]);\nassert(abs(p.speed_at(0.5*s) - 1000*rpm) < 1e-9*rpm, \"profile\");\n",
+        );
+        assert!(r.is_ok(), "{r:?}");
+        for (src, want) in [
+            (
+                "runup(1000, 3000*rpm, 2*s)",
+                "runup: `from` is a rotation speed (rad/s): write `1000*rpm`",
+            ),
+            (
+                "runup(1000*rpm, 3000*rpm, 2)",
+                "runup: `duration` is a time (s): write `2*s`",
+            ),
+            (
+                "constant(25*Hz, 1*s)",
+                "constant: `speed` expects rotation speed (rad/s), got frequency (Hz)",
+            ),
+            (
+                "torque_ramp(50, 100*Nm, 0.1*s)",
+                "torque_ramp: `from` is a torque (N·m): write `50*Nm`",
+            ),
+            (
+                "profile([[0, 500*rpm], [1*s, 1500*rpm]])",
+                "profile: `point 0 time` is a time (s): write `0*s`",
+            ),
+            (
+                "torque_table([[0*s, 50*N], [1*s, 100*Nm]])",
+                "torque_table: `point 0 value` expects torque (N·m), got force (N)",
+            ),
+        ] {
+            let (r, _) = run("slip", &format!("\n{src};\n"));
+            let e = r.unwrap_err();
+            assert!(e.contains("t.rhai:2") && e.contains(want), "{src}: {e}");
+        }
+    }
+
+    #[test]
+    fn model_options_take_units_and_results_are_quantities() {
+        // Closed forms: f_n = √(k̄/m_eq)/2π (THEORY.md §A, eq. 3), the resonance speed's mesh
+        // frequency z1·n equals f_n, and the static force is T/r_b1; 1e-9 relative is rounding.
+        let (r, _) = run(
+            "results",
+            &format!("{PAIR}let m = oned(pr, #{{ stiffness: 3e8*N_per_m, torque: 100*Nm, backlash: 50*um }});\nassert(abs(m.natural_frequency - sqrt(m.mean_stiffness / m.equivalent_mass) / (2*PI())) < 1e-9 * m.natural_frequency, \"fn\");\nassert(abs(m.resonance_speed * 20 / rev - m.natural_frequency) < 1e-9 * m.natural_frequency, \"resonance\");\nlet r = m.simulate(constant(1500*rpm, 0.02*s));\nassert(abs(r.static_force - 100*Nm / p.base_radius) < 1e-9 * r.static_force, \"static\");\nassert(r.step > 0*s && r.energy_swing > 0*J, \"run\");\n"),
+        );
+        assert!(r.is_ok(), "{r:?}");
+        for (opts, want) in [
+            (
+                "stiffness: 3e8, torque: 100*Nm",
+                "oned: `stiffness` is a stiffness (N/m): write `3e8*N_per_m`",
+            ),
+            (
+                "stiffness: 3e8*N_per_m, torque: 100",
+                "oned: `torque` is a torque (N·m): write `100*Nm`",
+            ),
+            (
+                "stiffness: 3e8*N_per_m, torque: 100*Nm, backlash: 50",
+                "oned: `backlash` is a length (m): write `50*um`",
+            ),
+            (
+                "stiffness: 3e8*N_per_m, torque: 100*Nm, inertia1: 0.002",
+                "oned: `inertia1` is a moment of inertia (kg·m²): write `0.002*kg*m**2`",
+            ),
+            (
+                "stiffness: 3e8*N_per_m, torque: 100*Nm, damping: 500",
+                "oned: `damping` is a damping coefficient (N·s/m): write `500*Ns_per_m`",
+            ),
+            (
+                "stiffness: #{ phase: [0.0, 0.5], k: [3e8, 2e8] }, torque: 100*Nm",
+                "oned: `stiffness: k[0]` is a stiffness (N/m): write `3e8*N_per_m`",
+            ),
+            (
+                "stiffness: 3e8*N_per_m, torque: 100*Nm, friction: 0.05*N",
+                "oned: `friction` is a plain number, got force (N)",
+            ),
+        ] {
+            let (r, _) = run(
+                "oslip",
+                &format!("{PAIR}let m = oned(pr, #{{ {opts} }});\n"),
+            );
+            let e = r.unwrap_err();
+            assert!(e.contains("t.rhai:4") && e.contains(want), "{opts}: {e}");
+        }
+        let (r, _) = run(
+            "steady",
+            &format!("{PAIR}let m = oned(pr, #{{ stiffness: 3e8*N_per_m, torque: 100*Nm }});\nsteady(m, [1000, 2000], #{{}});\n"),
+        );
+        let e = r.unwrap_err();
+        assert!(
+            e.contains("t.rhai:5")
+                && e.contains("steady: `speeds[0]` is a rotation speed (rad/s): write `1000*rpm`"),
+            "{e}"
+        );
+    }
 }

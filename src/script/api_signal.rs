@@ -596,7 +596,7 @@ mod tests {
         );
         // The sample rate comes back as a frequency: 4001 samples over 1 s is 4 kHz exactly.
         let r = eval(
-            "let s = order_signal(sp, #{ sample_rate: 4*kHz, orders: [20] }); let sg = spectrogram(s, #{ speed: 1500*rpm, frame: 0.25*s }); [sg.sample_rate / Hz, sg.resolution / Hz, sg.frame_length]",
+            "let sig = order_signal(sp, #{ sample_rate: 4*kHz, orders: [20] }); let sg = spectrogram(sig, #{ speed: 1500*rpm, frame: 0.25*s }); [sg.sample_rate / Hz, sg.resolution / Hz, sg.frame_length]",
             "rad/s",
             RAD_S,
         )
