@@ -56,7 +56,7 @@ plot([hann, flat], #{ title: "probe at 1500 rpm", labels: ["Hann", "flat top"] }
 // --- 4. Per-mesh-cycle envelope and dynamic factor --------------------------------------------
 let env = envelope(force, #{ speed: speed, teeth: z });
 print(env);
-let k_dyn = env.dynamic_factor(1000.0);
+let k_dyn = env.dynamic_factor(1000*N);
 sig::envelope_plot(env, "mesh force per mesh cycle").save("04_envelope.svg");
 env.to_json("04_envelope.json");
 
@@ -88,10 +88,10 @@ let ridge = sg.ridge();
 let sp = sg.speed;
 let worst = 0.0;
 for i in 0..ridge.len {
-    let err = abs(ridge[i] - z * sp[i] / (2.0 * PI()));
+    let err = abs(ridge[i] - z * sp[i] / rev);
     if err > worst { worst = err; }
 }
-print(`ridge: worst deviation ${fmt(worst)} Hz, bin ${fmt(sg.resolution)} Hz`);
+print(`ridge: worst deviation ${fmt(worst)}, bin ${fmt(sg.resolution)}`);
 assert(worst <= sg.resolution, "the spectrogram ridge follows the 28× line within one bin");
 assert_close(sg.resolution, fs / 1024, 1e-12, "bin width fs/N");
 
@@ -100,7 +100,7 @@ assert_close(sg.resolution, fs / 1024, 1e-12, "bin width fs/N");
 // orthogonal: the amplitudes come back to roundoff (measured 5e-12). 1e-6 leaves room for
 // roundoff over 49 153 samples; the issue asks for 1 %.
 for (t, i) in tracks {
-    let a = [1.0, 0.3][i];
+    let a = [1.0, 0.3][i] * N;
     assert_close(t.max(), a, 1e-6, `order ${(i + 1) * z} largest amplitude`);
     assert_close(t.min(), a, 1e-6, `order ${(i + 1) * z} smallest amplitude`);
 }
@@ -108,30 +108,30 @@ for (t, i) in tracks {
 // samples per period; here ≥ 2048/56 = 36) and puts order 28 on bin 28·8 exactly (measured
 // 1.3e-4 low).
 let m28 = omap.at_order(z);
-assert_close(m28.min(), 1.0, 1e-3, "order map at 28×, lowest");
-assert_close(m28.max(), 1.0, 1e-3, "order map at 28×, highest");
+assert_close(m28.min(), 1.0*N, 1e-3, "order map at 28×, lowest");
+assert_close(m28.max(), 1.0*N, 1e-3, "order map at 28×, highest");
 
 // Steady FFT: flat top reads the amplitude within its 0.0098 dB (0.113 %) scalloping; the peak
 // is within one bin (1 Hz) of 700 Hz. Hann reads between 10^(−1.42/20) = 0.849 and 1.
 let p = peak(flat);
-assert_close(p.y, 1.0, 0.0012, "28× amplitude, flat-top window");
-assert(abs(p.x - 700.0) <= 1.0, "28× peak at 700 Hz");
+assert_close(p.y, 1.0*N, 0.0012, "28× amplitude, flat-top window");
+assert(abs(p.x - 700*Hz) <= 1*Hz, "28× peak at 700 Hz");
 let ph = peak(hann);
-assert(ph.y <= 1.0 + 1e-9 && ph.y >= 0.849, "Hann reading within its scalloping loss");
+assert(ph.y <= (1.0 + 1e-9)*N && ph.y >= 0.849*N, "Hann reading within its scalloping loss");
 // Energy correction (Parseval): the power bins sum to the mean square (1² + 0.3²)/2 = 0.545 N²
 // (the weighted mean square of a stationary signal; over 700 periods the difference is < 1e-3).
-assert_close(power.mean() * power.len, 0.545, 1e-3, "power spectrum sums to the mean square");
+assert_close(power.mean() * power.len, 0.545*N**2, 1e-3, "power spectrum sums to the mean square");
 
 // Envelope: per mesh cycle of F = 1000 + 150·sin(28θ) the peak is 1150 N, sampled at
 // M = fs/f_mesh ≥ 16384/840 = 19.5 samples per cycle, so it reads within 150·(1 − cos(π/M)).
-let m_min = fs / (z * n1 / (2.0 * PI()));
+let m_min = fs / (z * n1 / rev);
 let peak_tol = 150.0 * (1.0 - cos(PI() / m_min));
-assert(env.max.max() <= 1150.0 + 1e-9 && env.max.min() >= 1150.0 - peak_tol, "per-cycle peak");
+assert(env.max.max() <= (1150.0 + 1e-9)*N && env.max.min() >= (1150.0 - peak_tol)*N, "per-cycle peak");
 assert_close(k_dyn.max(), 1.15, peak_tol / 1150.0, "dynamic factor (1000 + 150)/1000");
 // RMS √(1000² + 150²/2): a cycle holds m ≥ 19 samples, not a whole number, so the sample means
 // of sin and cos 2u are off by up to 1/m: |rms − R| ≤ (2·1000·150 + 150²/2)/(2·m·R) ≈ 8 N.
-let r = sqrt(1000.0 * 1000.0 + 150.0 * 150.0 / 2.0);
-let rms_tol = (2.0 * 1000.0 * 150.0 + 150.0 * 150.0 / 2.0) / (2.0 * 19.0 * r) / r;
+let r = sqrt(1000.0 * 1000.0 + 150.0 * 150.0 / 2.0) * N;
+let rms_tol = (2.0 * 1000.0 * 150.0 + 150.0 * 150.0 / 2.0)*N*N / (2.0 * 19.0 * r) / r;
 assert_close(env.rms.max(), r, rms_tol, "per-cycle RMS, highest");
 assert_close(env.rms.min(), r, rms_tol, "per-cycle RMS, lowest");
 // The envelope's speeds are the mean speed over each cycle: within the run-up's range.
@@ -141,6 +141,6 @@ assert(env.max.x.min() >= n0 && env.max.x.max() <= n1, "cycle speeds inside 600�
 // (and 28× only at 3214 rpm, beyond the 3000 rpm range): three crossings, exact.
 assert(cd.crossings.len() == 3, "three crossings inside 0–3000 rpm");
 for c in cd.crossings {
-    assert_close(c.speed, 2.0 * PI() * modes[c.mode] / c.order, 1e-12, "crossing at ω = 2π·f/k");
+    assert_close(c.speed, modes[c.mode] * rev / c.order, 1e-12, "crossing at n = f/k revolutions per second");
 }
 assert_close(cd.crossings[0].speed / rpm, 1500.0, 1e-12, "mode 1 meets 28× at 1500 rpm");
