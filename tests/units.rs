@@ -239,3 +239,56 @@ fn a_student_slip_from_the_issue_is_caught() {
     assert!(text.contains("20 mm"), "{text}");
     assert!(text.contains(" kg"), "{text}");
 }
+
+#[test]
+fn every_option_table_declares_readable_units_and_geardyn_doc_shows_them() {
+    use geardyn::quantity::parse;
+    let tables = geardyn::script::docs::option_tables();
+    let mut dimensioned = 0;
+    for (func, table) in &tables {
+        for entry in table {
+            if let Some((_, unit)) = entry.split_once(" [") {
+                let unit = unit.trim_end_matches(']');
+                let text = format!("1 {}", unit.strip_prefix('1').unwrap_or(unit));
+                assert!(
+                    parse(&text).is_ok(),
+                    "{func}: `{entry}` does not read as table units"
+                );
+                dimensioned += 1;
+            }
+        }
+    }
+    // The bindings declare well over a hundred dimensioned options (counted 2026-12-18).
+    assert!(dimensioned > 100, "{dimensioned} dimensioned options");
+    // Every option table the bindings parse with is in the registry `geardyn doc` reads: each
+    // function name passed to `Opts::new` as a literal has an entry.
+    let heads: Vec<&str> = tables
+        .iter()
+        .map(|(f, _)| f.split([':', ' ']).next().unwrap())
+        .collect();
+    for entry in std::fs::read_dir(common::root().join("src/script")).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        for (i, _) in text.match_indices("Opts::new(") {
+            let rest = text[i + 10..].trim_start();
+            if let Some(lit) = rest.strip_prefix('"') {
+                let name = &lit[..lit.find('"').unwrap()];
+                let head = name.split([':', ' ']).next().unwrap();
+                assert!(
+                    heads.contains(&head),
+                    "{}: Opts::new(\"{name}\", …) has no entry in docs::option_tables",
+                    path.display()
+                );
+            }
+        }
+    }
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_geardyn"))
+        .args(["doc", "gear"])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("module [mm]") && text.contains("pressure_angle [deg]"),
+        "{text}"
+    );
+}

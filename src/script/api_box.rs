@@ -357,7 +357,7 @@ fn register_loads(engine: &mut Engine) {
     def(engine, "damping", &["box: &mut gearbox", "opts: map", "()"],
         "Structural damping: #{ rayleigh: [α (1/s, e.g. 5/s), β (s, e.g. 1e-5*s)] } (C = αM + βK) or #{ ratio: ζ } (modal, every mode).",
         |b: &mut Gearbox, m: Map| -> RResult<()> {
-            let o = Opts::new("damping", &m, &["rayleigh", "ratio"])?;
+            let o = Opts::new("damping", &m, DAMPING_OPTIONS)?;
             let damping = match (o.get("rayleigh"), o.f64("ratio")?) {
                 (Some(r), None) => {
                     let ab = r.read_lock::<Array>().map(|a| a.clone()).unwrap_or_default();
@@ -458,6 +458,9 @@ fn unknown_field_hint(msg: &str) -> String {
         .map(|s| format!(" (did you mean `{s}`?)"))
         .unwrap_or_default()
 }
+
+/// Options of `damping` (units in brackets, DESIGN.md §2).
+pub const DAMPING_OPTIONS: &[&str] = &["rayleigh", "ratio"];
 
 #[cfg(test)]
 mod tests {

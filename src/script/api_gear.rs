@@ -34,7 +34,7 @@ pub fn material(v: &Dynamic, what: &str) -> RResult<Material> {
             type_of(v)
         ));
     };
-    let o = Opts::new(what, &m, &["name", "E [GPa]", "nu", "rho [kg/m**3]"])?;
+    let o = Opts::new(what, &m, MATERIAL_OPTIONS)?;
     let mat = Material {
         name: o.str("name")?.unwrap_or_else(|| "material".into()),
         e: o.req_f64("E")?,
@@ -59,7 +59,7 @@ fn rack(v: &Dynamic) -> RResult<Rack> {
             type_of(v)
         ));
     };
-    let o = Opts::new("gear: rack", &m, &["addendum", "dedendum", "tip_radius"])?;
+    let o = Opts::new("gear: rack", &m, RACK_OPTIONS)?;
     Ok(Rack {
         addendum: o.req_f64("addendum")?,
         dedendum: o.req_f64("dedendum")?,
@@ -141,7 +141,7 @@ pub fn pair_summary(p: &Pair) -> String {
 }
 
 fn pair_from(pinion: &Gear, wheel: &Gear, map: &Map) -> RResult<Pair> {
-    let o = Opts::new("mesh", map, &["center_distance [mm]", "backlash [um]"])?;
+    let o = Opts::new("mesh", map, MESH_OPTIONS)?;
     let spec = PairSpec {
         center_distance: o.f64("center_distance")?,
         backlash: o.f64_or("backlash", 0.0)?,
@@ -297,3 +297,12 @@ fn register_mesh_properties(engine: &mut Engine) {
         },
     );
 }
+
+/// Options of `material_options` (units in brackets, DESIGN.md §2).
+pub const MATERIAL_OPTIONS: &[&str] = &["name", "E [GPa]", "nu", "rho [kg/m**3]"];
+
+/// Options of `gear: rack` (units in brackets, DESIGN.md §2).
+pub const RACK_OPTIONS: &[&str] = &["addendum", "dedendum", "tip_radius"];
+
+/// Options of `mesh` (units in brackets, DESIGN.md §2).
+pub const MESH_OPTIONS: &[&str] = &["center_distance [mm]", "backlash [um]"];

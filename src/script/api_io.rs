@@ -67,21 +67,7 @@ fn resolve(c: &Col, header: Option<&[String]>, file: &str, what: &str) -> RResul
 /// Parse CSV `text` (named `file` in messages) into a series with options `map`, and the note
 /// on non-finite values dropped or kept (for a warning), if any.
 pub fn parse_csv(text: &str, file: &str, map: &Map) -> RResult<(Series, Option<String>)> {
-    let o = Opts::new(
-        "read_csv",
-        map,
-        &[
-            "column",
-            "time_column",
-            "sample_rate [Hz]",
-            "unit",
-            "name",
-            "scale",
-            "time_scale",
-            "delimiter",
-            "non_finite",
-        ],
-    )?;
+    let o = Opts::new("read_csv", map, READ_CSV_OPTIONS)?;
     let policy = non_finite_option(
         &o,
         "read_csv",
@@ -297,3 +283,16 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         });
     super::api_json::register(engine, ctx);
 }
+
+/// Options of `read_csv` (units in brackets, DESIGN.md §2).
+pub const READ_CSV_OPTIONS: &[&str] = &[
+    "column",
+    "time_column",
+    "sample_rate [Hz]",
+    "unit",
+    "name",
+    "scale",
+    "time_scale",
+    "delimiter",
+    "non_finite",
+];

@@ -174,7 +174,7 @@ fn json_to_dynamic(v: Value, decode: bool) -> Dynamic {
 /// keep the encoded strings, overflowing numbers and bare NaN/Infinity tokens as NaN/±inf.
 /// Returns the value and the note on kept values (for a warning), if any.
 pub fn parse_json(text: &str, file: &str, map: &Map) -> RResult<(Dynamic, Option<String>)> {
-    let o = Opts::new("read_json", map, &["non_finite"])?;
+    let o = Opts::new("read_json", map, READ_JSON_OPTIONS)?;
     let policy = non_finite_option(&o, "read_json", &[NonFinite::Refuse, NonFinite::Keep])?;
     let spots = scan_json(text);
     if policy == NonFinite::Refuse {
@@ -221,7 +221,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             "Write a series, spectrogram, order map, envelope, Campbell diagram, or a map/array of them and numbers as JSON (SI units); relative paths go into the output folder; non-finite numbers become the strings \"NaN\", \"Infinity\", \"-Infinity\" (with a warning; read_json(path, #{ non_finite: \"keep\" }) reads them back). Returns the path written."
         };
         let f = move |nc: NativeCallContext, v: Dynamic, path: &str, m: Map| -> RResult<String> {
-            let o = Opts::new("to_json", &m, &["non_finite"])?;
+            let o = Opts::new("to_json", &m, TO_JSON_OPTIONS)?;
             let refuse = match o.str("non_finite")?.as_deref() {
                 None | Some("strings") => false,
                 Some("refuse") => true,
@@ -291,3 +291,9 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         }
     }
 }
+
+/// Options of `read_json` (units in brackets, DESIGN.md §2).
+pub const READ_JSON_OPTIONS: &[&str] = &["non_finite"];
+
+/// Options of `to_json` (units in brackets, DESIGN.md §2).
+pub const TO_JSON_OPTIONS: &[&str] = &["non_finite"];

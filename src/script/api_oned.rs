@@ -49,7 +49,7 @@ pub fn stiffness_of(v: &Dynamic, what: &str) -> RResult<(MeshStiffness, Option<P
         ));
     }
     if let Some(m) = v.read_lock::<Map>() {
-        let o = Opts::new(what, &m, &["phase", "k [N_per_m]"])?;
+        let o = Opts::new(what, &m, STIFFNESS_MAP_OPTIONS)?;
         let (Some(p), Some(k)) = (o.floats("phase")?, o.floats("k")?) else {
             return fail(format!("{what}: a stiffness map needs `phase` (fractions of a mesh period in [0, 1)) and `k` (stiffnesses, e.g. [3e8*N_per_m, 2e8*N_per_m])"));
         };
@@ -65,7 +65,7 @@ pub fn stiffness_of(v: &Dynamic, what: &str) -> RResult<(MeshStiffness, Option<P
     fail(format!("{what}: give an STE (pair.ste(…)), an STE table, a stiffness (e.g. 3e8*N_per_m) or #{{ phase, k }}; got {}", type_of(v)))
 }
 
-const ONED_OPTIONS: &[&str] = &[
+pub const ONED_OPTIONS: &[&str] = &[
     "inertia1 [kg*m**2]",
     "inertia2 [kg*m**2]",
     "torque [Nm]",
@@ -85,7 +85,7 @@ const ONED_OPTIONS: &[&str] = &[
 pub fn friction_of(pair: &Pair, v: &Dynamic, what: &str) -> RResult<ToothFriction> {
     let mut f = ToothFriction::of_pair(pair, 0.0);
     if let Some(m) = v.read_lock::<Map>() {
-        let o = Opts::new(what, &m, &["mu", "band"])?;
+        let o = Opts::new(what, &m, FRICTION_OPTIONS)?;
         f.mu = o.req_f64("mu")?;
         f.band = o.f64_or("band", DEFAULT_BAND)?;
     } else if v.is_float() || v.is_int() || v.is::<Quantity>() {
@@ -214,7 +214,7 @@ fn law_of(
 }
 
 fn params_of(map: &Map) -> RResult<OnedParams> {
-    let o = Opts::new("simulate", map, &["steps_per_mesh", "record", "every"])?;
+    let o = Opts::new("simulate", map, ONED_SIMULATE_OPTIONS)?;
     let mut p = OnedParams::default();
     if let Some(n) = o.f64("steps_per_mesh")? {
         p.steps_per_mesh = Some(n);
@@ -315,7 +315,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     def(engine, "steady", &["model: oned", "speeds: array", "opts: map", "steady_results"],
         "Steady-state response at each pinion speed (rotation speeds, e.g. [1000*rpm, 2000*rpm]) in the order given, each continuing from the previous state (sweep up then down to see jumps): #{ settle_cycles (default 200), measure_cycles (default 50), steps_per_mesh (default 64) }.",
         move |nc: NativeCallContext, m: OnedModel, speeds: Dynamic, o: Map| -> RResult<Steady> {
-            let o = Opts::new("steady", &o, &["settle_cycles", "measure_cycles", "steps_per_mesh"])?;
+            let o = Opts::new("steady", &o, STEADY_OPTIONS)?;
             let speeds = qfloats(&speeds, "steady: speeds", "rpm")?;
             if speeds.is_empty() {
                 return fail("steady: `speeds` is empty; give at least one pinion speed, e.g. linspace(1000*rpm, 5000*rpm, 21)");
@@ -350,6 +350,18 @@ pub fn run(
         time,
     })
 }
+
+/// Options of `stiffness_map_options` (units in brackets, DESIGN.md §2).
+pub const STIFFNESS_MAP_OPTIONS: &[&str] = &["phase", "k [N_per_m]"];
+
+/// Options of `friction_options` (units in brackets, DESIGN.md §2).
+pub const FRICTION_OPTIONS: &[&str] = &["mu", "band"];
+
+/// Options of `simulate` (units in brackets, DESIGN.md §2).
+pub const ONED_SIMULATE_OPTIONS: &[&str] = &["steps_per_mesh", "record", "every"];
+
+/// Options of `steady` (units in brackets, DESIGN.md §2).
+pub const STEADY_OPTIONS: &[&str] = &["settle_cycles", "measure_cycles", "steps_per_mesh"];
 
 #[cfg(test)]
 mod tests {

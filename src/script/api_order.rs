@@ -115,11 +115,7 @@ fn order_params(o: &Opts, func: &str) -> RResult<OrderParams> {
 }
 
 fn tracks(s: &Series, map: &Map) -> RResult<Array> {
-    let o = Opts::new(
-        "order_track",
-        map,
-        &[REFERENCE, ORDER, SPECTRAL, &["orders", "x"]].concat(),
-    )?;
+    let o = Opts::new("order_track", map, &order_track_options())?;
     let Some(orders) = o.get("orders") else {
         return fail("order_track: option `orders` (array of orders, multiples of the shaft speed) is required");
     };
@@ -156,11 +152,7 @@ fn tracks(s: &Series, map: &Map) -> RResult<Array> {
 }
 
 fn map_of(s: &Series, map: &Map) -> RResult<OrderMapObj> {
-    let o = Opts::new(
-        "order_map",
-        map,
-        &[REFERENCE, ORDER, SPECTRAL, PICTURE, &["max_order"]].concat(),
-    )?;
+    let o = Opts::new("order_map", map, &order_map_options())?;
     let r = RefOwned::parse(&o, s, "order_map")?;
     let m = order_map(
         s,
@@ -176,7 +168,7 @@ fn map_of(s: &Series, map: &Map) -> RResult<OrderMapObj> {
 }
 
 fn envelope_of(s: &Series, map: &Map) -> RResult<Env> {
-    let o = Opts::new("envelope", map, &[REFERENCE, &["cycles_per_rev"]].concat())?;
+    let o = Opts::new("envelope", map, &envelope_options())?;
     let r = RefOwned::parse(&o, s, "envelope")?;
     let cycles = match (o.f64("cycles_per_rev")?, o.f64("teeth")?) {
         (Some(c), _) => c,
@@ -190,19 +182,7 @@ fn envelope_of(s: &Series, map: &Map) -> RResult<Env> {
 
 fn synth(speed: &Series, map: &Map) -> RResult<Series> {
     let speed = &series_in(speed, Dim::SPEED, "order_signal: speed")?;
-    let o = Opts::new(
-        "order_signal",
-        map,
-        &[
-            "sample_rate [Hz]",
-            "orders",
-            "amplitudes",
-            "phases [deg]",
-            "offset",
-            "name",
-            "unit",
-        ],
-    )?;
+    let o = Opts::new("order_signal", map, ORDER_SIGNAL_OPTIONS)?;
     let fs = o.req_f64("sample_rate")?;
     let Some(orders) = o.get("orders") else {
         return fail("order_signal: option `orders` (array of orders, multiples of the shaft speed) is required");
@@ -464,4 +444,30 @@ fn register_synthetic(engine: &mut Engine) {
     def(engine, "against_rpm", &["s: series", "speed: series", "series"],
         "A time series re-plotted against the shaft speed in rpm (speed: a speed series over s, interpolated at each sample time), for display.",
         |s: Series, speed: Series| against_rpm(&s, Some(&speed)));
+}
+
+/// Options of `order_signal` (units in brackets, DESIGN.md §2).
+pub const ORDER_SIGNAL_OPTIONS: &[&str] = &[
+    "sample_rate [Hz]",
+    "orders",
+    "amplitudes",
+    "phases [deg]",
+    "offset",
+    "name",
+    "unit",
+];
+
+/// Options of `order_track` (units in brackets, DESIGN.md §2).
+pub fn order_track_options() -> Vec<&'static str> {
+    [REFERENCE, ORDER, SPECTRAL, &["orders", "x"]].concat()
+}
+
+/// Options of `order_map`.
+pub fn order_map_options() -> Vec<&'static str> {
+    [REFERENCE, ORDER, SPECTRAL, PICTURE, &["max_order"]].concat()
+}
+
+/// Options of `envelope`.
+pub fn envelope_options() -> Vec<&'static str> {
+    [REFERENCE, &["cycles_per_rev"]].concat()
 }

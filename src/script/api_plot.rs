@@ -51,14 +51,7 @@ fn make_warn(ctx: &Ctx, nc: &NativeCallContext, v: &Dynamic, opts: &Map) -> RRes
 }
 
 fn make(v: &Dynamic, opts: &Map) -> RResult<Plot> {
-    let o = Opts::new(
-        "plot",
-        opts,
-        &[
-            "title", "x_label", "y_label", "labels", "width", "height", "x_range", "y_range",
-            "panels",
-        ],
-    )?;
+    let o = Opts::new("plot", opts, PLOT_OPTIONS)?;
     let list = series_list(v)?;
     let mut p = LinePlot::from_series(&list);
     let all_ste = match v.read_lock::<Array>() {
@@ -204,3 +197,8 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
     });
     engine.register_fn("to_debug", |p: &mut Plot| format!("plot `{}`", p.0.title));
 }
+
+/// Options of `plot` (units in brackets, DESIGN.md §2).
+pub const PLOT_OPTIONS: &[&str] = &[
+    "title", "x_label", "y_label", "labels", "width", "height", "x_range", "y_range", "panels",
+];

@@ -64,21 +64,7 @@ pub fn crossings(w: &[f64], modes: &[Vec<f64>], orders: &[f64]) -> Vec<Crossing>
 
 /// A Campbell diagram from script options (see the `campbell` doc line).
 pub fn campbell(map: &Map) -> RResult<Campbell> {
-    let o = Opts::new(
-        "campbell",
-        map,
-        &[
-            "speeds [rpm]",
-            "frequencies [Hz]",
-            "labels",
-            "orders",
-            "crossings",
-            "title",
-            "width",
-            "height",
-            "f_max [Hz]",
-        ],
-    )?;
+    let o = Opts::new("campbell", map, CAMPBELL_CHART_OPTIONS)?;
     let Some(s) = o.get("speeds") else {
         return fail("campbell: option `speeds` (array of shaft speeds, ascending, e.g. [0*rpm, 15000*rpm]; [from, to] is enough for constant modes) is required");
     };
@@ -353,7 +339,7 @@ fn report_tables(v: &Dynamic) -> RResult<Vec<String>> {
                 type_of(t)
             ));
         };
-        let o = Opts::new("report: tables", &m, &["title", "columns", "rows", "note"])?;
+        let o = Opts::new("report: tables", &m, REPORT_TABLE_OPTIONS)?;
         let title = o.str("title")?.unwrap_or_default();
         let arr = |key: &str| -> RResult<Array> {
             match o.get(key) {
@@ -416,11 +402,7 @@ fn report_tables(v: &Dynamic) -> RResult<Vec<String>> {
 /// The report page: title, key numbers, notes, every figure's SVG inlined. Deterministic: the
 /// date appears only when given.
 pub fn report_html(items: &Array, map: &Map, warnings: &[String]) -> RResult<String> {
-    let o = Opts::new(
-        "report",
-        map,
-        &["title", "numbers", "notes", "date", "tables", "warnings"],
-    )?;
+    let o = Opts::new("report", map, REPORT_OPTIONS)?;
     let tables = match o.get("tables") {
         None => Vec::new(),
         Some(v) => report_tables(v)?,
@@ -605,3 +587,22 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
         },
     );
 }
+
+/// Options of `campbell` (units in brackets, DESIGN.md §2).
+pub const CAMPBELL_CHART_OPTIONS: &[&str] = &[
+    "speeds [rpm]",
+    "frequencies [Hz]",
+    "labels",
+    "orders",
+    "crossings",
+    "title",
+    "width",
+    "height",
+    "f_max [Hz]",
+];
+
+/// Options of `report: tables` (units in brackets, DESIGN.md §2).
+pub const REPORT_TABLE_OPTIONS: &[&str] = &["title", "columns", "rows", "note"];
+
+/// Options of `report` (units in brackets, DESIGN.md §2).
+pub const REPORT_OPTIONS: &[&str] = &["title", "numbers", "notes", "date", "tables", "warnings"];

@@ -116,7 +116,7 @@ fn restate(y: Vec<f64>, si: &str, want: &str, what: &str) -> RResult<Vec<f64>> {
 }
 
 fn build(x: &Dynamic, y: &Dynamic, opts: &Map) -> RResult<Series> {
-    let o = Opts::new("series", opts, &["name", "unit", "x_name", "x_unit"])?;
+    let o = Opts::new("series", opts, SERIES_OPTIONS)?;
     let (mut xs, x_si) = samples(x, "series: x")?;
     let (mut ys, y_si) = samples(y, "series: y")?;
     let name = o.str("name")?.unwrap_or_else(|| "y".into());
@@ -447,3 +447,6 @@ fn register_operators(engine: &mut Engine) {
         a.map_y(&a.name.clone(), &a.unit.clone(), |v| -v)
     });
 }
+
+/// Options of `series` (units in brackets, DESIGN.md §2).
+pub const SERIES_OPTIONS: &[&str] = &["name", "unit", "x_name", "x_unit"];

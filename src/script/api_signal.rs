@@ -282,21 +282,7 @@ impl Spectro {
 /// The spectrum of `s` with options `map`, and a warning per requested order (`orders` with
 /// `speed`) that passes the Nyquist frequency over the analysed stretch.
 fn spectrum_of(s: &Series, map: &Map) -> RResult<(Series, Vec<String>)> {
-    let o = Opts::new(
-        "spectrum",
-        map,
-        &[
-            SPECTRAL,
-            &[
-                "start [s]",
-                "end [s]",
-                "f_max [Hz]",
-                "orders",
-                "speed [rpm]",
-            ],
-        ]
-        .concat(),
-    )?;
+    let o = Opts::new("spectrum", map, &spectrum_options())?;
     let (window, kind, db_reference, remove_mean) = spectral(&o, "spectrum")?;
     let p = SpectrumParams {
         window,
@@ -519,6 +505,21 @@ fn register_spectra(engine: &mut Engine, ctx: &Ctx) {
             m.insert("index".into(), Dynamic::from_int(i as INT));
             Ok(m)
         });
+}
+
+/// Options of `spectrum` (units in brackets, DESIGN.md §2).
+pub fn spectrum_options() -> Vec<&'static str> {
+    [
+        SPECTRAL,
+        &[
+            "start [s]",
+            "end [s]",
+            "f_max [Hz]",
+            "orders",
+            "speed [rpm]",
+        ],
+    ]
+    .concat()
 }
 
 #[cfg(test)]

@@ -33,7 +33,7 @@ pub struct Ste {
 
 pub use super::api_ste_table::SteTab;
 
-const STE_OPTIONS: &[&str] = &[
+pub const STE_OPTIONS: &[&str] = &[
     "torque [Nm]",
     "positions",
     "slices",
@@ -52,16 +52,7 @@ fn relief(v: &Dynamic, what: &str) -> RResult<TipRelief> {
     let Some(m) = v.read_lock::<Map>() else {
         return fail(format!("{what}: `tip_relief` must be a map #{{ amount, start_diameter | start_roll_angle, shape }}, got {}", type_of(v)));
     };
-    let o = Opts::new(
-        what,
-        &m,
-        &[
-            "amount [um]",
-            "start_diameter [mm]",
-            "start_roll_angle [deg]",
-            "shape",
-        ],
-    )?;
+    let o = Opts::new(what, &m, TIP_RELIEF_OPTIONS)?;
     let start = match (o.f64("start_diameter")?, o.f64("start_roll_angle")?) {
         (Some(d), None) => ReliefStart::Diameter(d),
         (None, Some(a)) => ReliefStart::RollAngle(a),
@@ -134,11 +125,7 @@ pub(super) fn ste_options(map: &Map) -> RResult<(SteOptions, Option<String>, Opt
                 ));
             };
             let what = format!("ste: {key}");
-            let g = Opts::new(
-                &what,
-                &m,
-                &["tip_relief", "crowning [um]", "helix_slope [um]"],
-            )?;
+            let g = Opts::new(&what, &m, FLANK_OPTIONS)?;
             *slot = flank(&g, &what, *slot)?;
         }
     }
@@ -313,7 +300,7 @@ fn register_iso(engine: &mut Engine) {
     def(engine, "iso6336", &["pair: &mut mesh", "opts: map", "map"],
         "ISO 6336-1 method B stiffness with #{ torque (a torque), application_factor, web_ratio (b_s/b), rim_thickness (a length) }.",
         |p: &mut Pair, m: Map| -> RResult<Map> {
-            let o = Opts::new("iso6336", &m, &["torque [Nm]", "application_factor", "web_ratio", "rim_thickness [mm]"])?;
+            let o = Opts::new("iso6336", &m, ISO6336_OPTIONS)?;
             let opts = Iso6336Options {
                 torque: o.f64("torque")?,
                 application_factor: o.f64_or("application_factor", 1.0)?,
@@ -511,3 +498,22 @@ fn iso_map(p: &Pair, opts: &Iso6336Options) -> RResult<Map> {
     );
     Ok(m)
 }
+
+/// Options of `tip_relief_options` (units in brackets, DESIGN.md §2).
+pub const TIP_RELIEF_OPTIONS: &[&str] = &[
+    "amount [um]",
+    "start_diameter [mm]",
+    "start_roll_angle [deg]",
+    "shape",
+];
+
+/// Options of `flank_options` (units in brackets, DESIGN.md §2).
+pub const FLANK_OPTIONS: &[&str] = &["tip_relief", "crowning [um]", "helix_slope [um]"];
+
+/// Options of `iso6336` (units in brackets, DESIGN.md §2).
+pub const ISO6336_OPTIONS: &[&str] = &[
+    "torque [Nm]",
+    "application_factor",
+    "web_ratio",
+    "rim_thickness [mm]",
+];

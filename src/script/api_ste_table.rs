@@ -35,18 +35,7 @@ fn tab_summary(t: &SteTab) -> String {
 
 /// The options of `ste_table(path, #{ … })` and the pinion they name.
 fn import_options(map: &Map) -> RResult<(Gear, ImportOptions)> {
-    let o = Opts::new(
-        "ste_table",
-        map,
-        &[
-            "pinion",
-            "torque [Nm]",
-            "angle_unit",
-            "ste_unit",
-            "positions",
-            "non_finite",
-        ],
-    )?;
+    let o = Opts::new("ste_table", map, STE_TABLE_IMPORT_OPTIONS)?;
     let Some(pinion) = o
         .get("pinion")
         .and_then(|g| g.read_lock::<Gear>().map(|g| g.clone()))
@@ -193,3 +182,13 @@ fn register_table_methods(engine: &mut Engine, ctx: &Ctx) {
         },
     );
 }
+
+/// Options of `ste_table` (units in brackets, DESIGN.md §2).
+pub const STE_TABLE_IMPORT_OPTIONS: &[&str] = &[
+    "pinion",
+    "torque [Nm]",
+    "angle_unit",
+    "ste_unit",
+    "positions",
+    "non_finite",
+];

@@ -22,26 +22,21 @@ pub struct Waterfall {
 }
 
 fn waterfall(v: &Dynamic, map: &Map) -> RResult<Waterfall> {
-    const OWN: [&str; 6] = ["title", "width", "height", "max_traces", "range", "span"];
     let sg = if let Some(s) = v.read_lock::<Spectro>() {
-        Opts::new("waterfall", map, &OWN)?;
+        Opts::new("waterfall", map, WATERFALL_OWN)?;
         s.clone()
     } else {
         let series = to_series(v, "waterfall: signal")?;
         let mut keys: Vec<&str> = spectrogram_keys()
             .into_iter()
-            .filter(|k| !OWN.contains(k) && !["levels", "orders"].contains(k))
+            .filter(|k| !WATERFALL_OWN.contains(k) && !["levels", "orders"].contains(k))
             .collect();
-        keys.extend(OWN);
+        keys.extend(WATERFALL_OWN);
         let o = Opts::new("waterfall", map, &keys)?;
         make_spectrogram(&series, &o, "waterfall")?
     };
     // The keys were checked above; wrap the map again to read the picture options.
-    let o = Opts::new(
-        "waterfall",
-        map,
-        &[spectrogram_keys(), OWN.to_vec()].concat(),
-    )?;
+    let o = Opts::new("waterfall", map, &waterfall_options())?;
     let grid = sg.sg.grid(sg.axis).map_err(sig_err("waterfall"))?;
     let mut opts = WaterfallOptions {
         title: o.str("title")?.unwrap_or_default(),
@@ -100,4 +95,12 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
             w.grid.nx()
         )
     });
+}
+
+/// The waterfall's own picture options.
+const WATERFALL_OWN: &[&str] = &["title", "width", "height", "max_traces", "range", "span"];
+
+/// Options of `waterfall` (a spectrogram's, when given a signal, and its own).
+pub fn waterfall_options() -> Vec<&'static str> {
+    [spectrogram_keys(), WATERFALL_OWN.to_vec()].concat()
 }

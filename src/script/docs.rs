@@ -397,7 +397,92 @@ pub fn render_one_with(
             .unwrap_or_default();
         return Err(format!("no function or unit named `{name}`{hint}"));
     }
-    Ok(found.iter().map(|e| e.render()).collect())
+    let mut text: String = found.iter().map(|e| e.render()).collect();
+    text.push_str(&options_text(bare));
+    Ok(text)
+}
+
+/// Every option table of the bindings, by the name of what reads it: the very tables the
+/// bindings parse their option maps with (`args::Opts`), so `geardyn doc NAME` shows each
+/// option with the unit it is declared in (DESIGN.md §2).
+pub fn option_tables() -> Vec<(&'static str, Vec<&'static str>)> {
+    use super::*;
+    vec![
+        ("gear", api_gear::GEAR_OPTIONS.to_vec()),
+        ("gear: material", api_gear::MATERIAL_OPTIONS.to_vec()),
+        ("gear: rack", api_gear::RACK_OPTIONS.to_vec()),
+        ("mesh", api_gear::MESH_OPTIONS.to_vec()),
+        ("ste", api_ste::STE_OPTIONS.to_vec()),
+        ("ste: tip_relief", api_ste::TIP_RELIEF_OPTIONS.to_vec()),
+        ("ste: pinion / wheel", api_ste::FLANK_OPTIONS.to_vec()),
+        ("iso6336", api_ste::ISO6336_OPTIONS.to_vec()),
+        (
+            "ste_table (import)",
+            api_ste_table::STE_TABLE_IMPORT_OPTIONS.to_vec(),
+        ),
+        ("shaft", api_box::SHAFT_OPTIONS.to_vec()),
+        ("shaft: sections", api_box::SECTION_OPTIONS.to_vec()),
+        ("bearing", api_box::BEARING_OPTIONS.to_vec()),
+        ("mass", api_box::MASS_OPTIONS.to_vec()),
+        ("brake", api_box::BRAKE_OPTIONS.to_vec()),
+        ("load", api_box::LOAD_OPTIONS.to_vec()),
+        ("damping", api_box::DAMPING_OPTIONS.to_vec()),
+        ("ball_bearing", api_box::BALL_BEARING_OPTIONS.to_vec()),
+        ("connect", api_box::CONNECT_OPTIONS.to_vec()),
+        ("modes", api_box_results::MODES_OPTIONS.to_vec()),
+        ("face_load", api_box_results::FACE_LOAD_OPTIONS.to_vec()),
+        ("static", api_box_results::STATIC_OPTIONS.to_vec()),
+        ("campbell", api_box_runs::CAMPBELL_OPTIONS.to_vec()),
+        (
+            "campbell (chart)",
+            api_report::CAMPBELL_CHART_OPTIONS.to_vec(),
+        ),
+        ("simulate", api_dyn_opts::SIMULATE_OPTIONS.to_vec()),
+        ("simulate: probes", api_dyn_opts::PROBE_OPTIONS.to_vec()),
+        ("simulate (1D)", api_oned::ONED_SIMULATE_OPTIONS.to_vec()),
+        ("oned", api_oned::ONED_OPTIONS.to_vec()),
+        ("oned: stiffness", api_oned::STIFFNESS_MAP_OPTIONS.to_vec()),
+        ("oned: friction", api_oned::FRICTION_OPTIONS.to_vec()),
+        ("steady", api_oned::STEADY_OPTIONS.to_vec()),
+        (
+            "paper_gearbox",
+            api_examples::PAPER_GEARBOX_OPTIONS.to_vec(),
+        ),
+        ("paper_pair", api_examples::PAPER_PAIR_OPTIONS.to_vec()),
+        ("spectrogram", api_signal::spectrogram_keys()),
+        ("spectrum", api_signal::spectrum_options()),
+        ("order_track", api_order::order_track_options()),
+        ("order_map", api_order::order_map_options()),
+        ("envelope", api_order::envelope_options()),
+        ("order_signal", api_order::ORDER_SIGNAL_OPTIONS.to_vec()),
+        ("waterfall", api_waterfall::waterfall_options()),
+        ("plot", api_plot::PLOT_OPTIONS.to_vec()),
+        ("report", api_report::REPORT_OPTIONS.to_vec()),
+        ("report: tables", api_report::REPORT_TABLE_OPTIONS.to_vec()),
+        ("series", api_series::SERIES_OPTIONS.to_vec()),
+        ("read_csv", api_io::READ_CSV_OPTIONS.to_vec()),
+        ("read_json", api_json::READ_JSON_OPTIONS.to_vec()),
+        ("to_json", api_json::TO_JSON_OPTIONS.to_vec()),
+    ]
+}
+
+/// The option tables read by `name` and its nested maps ("gear" also gives "gear: material"),
+/// one line each with the units: "options of gear: teeth, module [mm], …".
+pub fn options_text(name: &str) -> String {
+    let mut s = String::new();
+    for (func, table) in option_tables() {
+        let head = func.split([':', ' ']).next().unwrap_or(func);
+        if head == name {
+            let line = format!("options of {func}: {}", table.join(", "));
+            s.push_str("    ");
+            s.push_str(&wrap_text(&line, 92).join("\n      "));
+            s.push('\n');
+        }
+    }
+    if !s.is_empty() {
+        s.insert_str(0, "  (a [unit] is the option's dimension: give a quantity, e.g. `3*mm`; no unit: a plain number, a string, a map or a value of its own type)\n");
+    }
+    s
 }
 
 /// Break `text` into lines of at most `width` characters at spaces.
