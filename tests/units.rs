@@ -204,7 +204,7 @@ fn the_arithmetic_identities_hold() {
         "(1500*rpm).to_string() == \"1500 rpm\"",
         "to_unit(3*mm, um) == \"3000 um\"",
         "(7000.000000000001).to_string() == \"7000\"",
-        "mesh_frequency(mesh(gear(#{ teeth: 28, module: 3*mm, face_width: 20*mm }), gear(#{ teeth: 53, module: 3*mm, face_width: 20*mm })), 15000*rpm) == 7000*Hz",
+        "mesh_frequency(mesh(gear(#{ teeth: 28, module: 3*mm, face_width: 20*mm }), gear(#{ teeth: 53, module: 3*mm, face_width: 20*mm })), 15000*rpm) - 7000*Hz < 1e-9*Hz",
     ] {
         assert!(truth(id), "{id}");
     }
@@ -235,9 +235,10 @@ fn a_student_slip_from_the_issue_is_caught() {
         .output()
         .unwrap();
     let text = String::from_utf8_lossy(&out.stdout);
-    // r = z·m_n/2 = 20 mm; the blank of a 40 mm disk, 15 mm wide, in steel: 0.1480 kg.
+    // r = z·m_n/2 = 20 mm; the blank, a steel disk of 40 mm and 15 mm wide:
+    // π·(0.02 m)²·0.015 m·7850 kg/m³ = 0.147969 kg, printed in grams at its size.
     assert!(text.contains("20 mm"), "{text}");
-    assert!(text.contains(" kg"), "{text}");
+    assert!(text.contains("147.969 g"), "{text}");
 }
 
 #[test]

@@ -90,6 +90,13 @@ pub fn int(v: &Dynamic, what: &str) -> RResult<INT> {
     if let Ok(i) = v.as_int() {
         return Ok(i);
     }
+    if let Some(q) = v.clone().try_cast::<crate::quantity::Quantity>() {
+        return fail(format!(
+            "{} is a whole number (a count), got {} ({q})",
+            quoted(what),
+            q.dim.describe()
+        ));
+    }
     match v.as_float() {
         Ok(x) if x.fract() == 0.0 && x.abs() < 9.0e15 => Ok(x as INT),
         Ok(x) => fail(format!("{} must be a whole number, got {x}", quoted(what))),
@@ -146,29 +153,41 @@ pub fn opt_unit(entry: &str) -> Option<&str> {
     entry.split_once(" [").map(|(_, u)| u.trim_end_matches(']'))
 }
 
-/// Edit distance, for "did you mean" hints.
+/// Edit distance with adjacent transpositions (optimal string alignment), for "did you mean"
+/// hints: `rmp` is one step from `rpm`.
 fn distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for j in 0..b.len() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != b[j]))
-                .min(row[j] + 1)
-                .min(cur + 1);
-            prev = cur;
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for j in 0..=b.len() {
+        d[0][j] = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut v = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                v = v.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = v;
         }
     }
-    row[b.len()]
+    d[a.len()][b.len()]
 }
 
 /// The closest of `candidates` to `word`, if it is close enough to be a likely typo.
 pub fn suggest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     candidates
         .into_iter()
-        .map(|c| (distance(word, c), word.len().abs_diff(c.len()), c))
+        .map(|c| {
+            let len = |s: &str| s.chars().count();
+            (distance(word, c), len(word).abs_diff(len(c)), c)
+        })
         .filter(|(d, _, c)| *d <= 2.max(c.len() / 3))
         .min_by_key(|(d, len_diff, _)| (*d, *len_diff))
         .map(|(.., c)| c)
