@@ -16,10 +16,17 @@ const ROUNDS: usize = 30;
 /// f̃ and df̃/dδ of mesh `m` at deflection `d` on branch `state` from step state `s`.
 #[inline]
 fn law(m: &MeshRt, s: &MeshStep, state: i8, d: f64, a1: f64) -> (f64, f64) {
+    law_at(m, s, state, d, s.e, a1)
+}
+
+/// [`law`] with the elastic offset `e` (m) in place of `s.e`: a sliced mesh's slice with its
+/// hub twist t added, e = e_j + t (THEORY.md §D.6). ∂f̃/∂e = −(df̃/dδ − (c·a1 − κ)).
+#[inline]
+pub(super) fn law_at(m: &MeshRt, s: &MeshStep, state: i8, d: f64, e: f64, a1: f64) -> (f64, f64) {
     let damp = m.c * (s.vt + a1 * (d - s.dt) - s.edot) - s.q - m.kappa * d;
     let slope0 = m.c * a1 - m.kappa;
     let p = s.prev;
-    let r = d - s.e;
+    let r = d - e;
     let (k, eps) = match state {
         0 => (0.0, 0.0),
         st => (s.k, st as f64 * m.b),

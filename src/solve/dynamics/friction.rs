@@ -69,6 +69,42 @@ struct MeshFriction {
     r: [f64; 3],
     r_prev: [f64; 3],
     phi: [f64; 3],
+    /// A⁻¹v0, A⁻¹vℓ, A⁻¹vζ in the integration space (A the step's constant effective matrix).
+    wv: [Vec<f64>; 3],
+    /// g_iᵀA⁻¹v_k of every spring i of the run (m): the friction load's share of each d0.
+    gw: Vec<[f64; 3]>,
+    /// Hub-twist compliance in series with the mesh's slices (m/N; 0 without one, §D.6).
+    c_hub: f64,
+}
+
+/// The hub twist t (m) of a sliced mesh at the predictor: the root of t = c·Σ_j k_j·(r_j − t)₊
+/// over its slices' drive-flank compressions r_j = δ̃_j − e_j − b_j before the twist (`springs`:
+/// (r_j, k_j)), from `t0` (THEORY.md §A.11, §D.6). g(t) = t − c·F(t) is increasing and
+/// concave (F is convex, piecewise linear), so Newton's iteration — on each active set the
+/// closed form t = cΣk_j r_j/(1 + cΣk_j) — reaches the root in at most one round per slice.
+pub(crate) fn predictor_twist(
+    c: f64,
+    springs: impl Fn(usize) -> (f64, f64),
+    n: usize,
+    t0: f64,
+) -> f64 {
+    let mut t = t0;
+    for _ in 0..n + 2 {
+        let (mut kr, mut ks) = (0.0, 0.0);
+        for j in 0..n {
+            let (r, k) = springs(j);
+            if r - t > 0.0 {
+                kr += k * r;
+                ks += k;
+            }
+        }
+        let next = c * kr / (1.0 + c * ks);
+        if next == t {
+            break;
+        }
+        t = next;
+    }
+    t
 }
 
 /// Tooth friction of a 3D run, prepared for the step loop.
@@ -251,6 +287,20 @@ impl Friction3d {
                 omega2 += mr.k.range().1 * worst;
             }
             let ratio = prep[start].ratio.abs();
+            // The load's response A⁻¹v_k, once: the step's effective matrix is constant.
+            let mut scr = vec![0.0; space.scratch_len()];
+            let wv = v.clone().map(|vk| {
+                let mut w = vec![0.0; space.n];
+                for &(i, x) in &vk {
+                    w[i] += x;
+                }
+                space.solve(&mut w, &mut scr);
+                w
+            });
+            let gw = meshes
+                .iter()
+                .map(|mr| [0, 1, 2].map(|k| apply(&mr.g, &wv[k])))
+                .collect();
             out.push(MeshFriction {
                 start,
                 rows,
@@ -259,6 +309,9 @@ impl Friction3d {
                 r: [0.0; 3],
                 r_prev: [0.0; 3],
                 phi: [0.0; 3],
+                wv,
+                gw,
+                c_hub: if len > 1 { meshes[start].twist } else { 0.0 },
             });
         }
         if out.is_empty() {
@@ -320,34 +373,45 @@ impl Friction3d {
         acc.iter_mut().zip(&load).for_each(|(a, l)| *a -= l);
     }
 
-    /// Take the friction load at the predictor `xt` out of the residual `r` (before the solve),
-    /// with the springs' stiffness, excitation and phase of this step in `steps`.
+    /// The friction load at the predictor taken out of the step (after the predictor values
+    /// of `steps` are formed, with this step's stiffness, offsets and phases): its response
+    /// −Σ_k R_k·A⁻¹v_k joins y = A⁻¹r, and each spring's d0 = gᵀ(x̃ + y) by −Σ_k R_k·gᵀA⁻¹v_k,
+    /// so every branch solve runs unchanged. The normal force of slice j is its elastic force
+    /// at the predictor k_j·(δ̃_j − e_j − t̃ − b_j)₊, t̃ the hub twist of a sliced mesh at the
+    /// predictor ([`predictor_twist`], from the last step's twist).
     #[inline]
-    pub(crate) fn load(
-        &mut self,
-        meshes: &[MeshRt],
-        steps: &[MeshStep],
-        xt: &[f64],
-        r: &mut [f64],
-    ) {
+    pub(crate) fn load(&mut self, meshes: &[MeshRt], steps: &mut [MeshStep], y: &mut [f64]) {
         for mf in &mut self.meshes {
             mf.r_prev = mf.r;
+            let start = mf.start;
+            let len = mf.rows.len();
+            let t = if mf.c_hub > 0.0 {
+                let rel = |j: usize| {
+                    let (m, st) = (&meshes[start + j], &steps[start + j]);
+                    (st.dt - st.e - m.b, st.k)
+                };
+                predictor_twist(mf.c_hub, rel, len, steps[start].twist)
+            } else {
+                0.0
+            };
             mf.r = Self::resultants(mf, steps, |j| {
                 let (m, st) = (&meshes[j], &steps[j]);
-                let rel = apply(&m.g, xt) - st.e;
+                let rel = st.dt - st.e - t;
                 if rel > m.b {
                     st.k * (rel - m.b)
                 } else {
                     0.0
                 }
             });
-            for k in 0..3 {
-                let rk = mf.r[k];
-                if rk != 0.0 {
-                    for &(i, val) in &mf.v[k] {
-                        r[i] -= rk * val;
-                    }
-                }
+            let r = mf.r;
+            if r == [0.0; 3] {
+                continue;
+            }
+            for (k, w) in mf.wv.iter().enumerate() {
+                y.iter_mut().zip(w).for_each(|(yi, wi)| *yi -= r[k] * wi);
+            }
+            for (st, gw) in steps.iter_mut().zip(&mf.gw) {
+                st.d0 -= r[0] * gw[0] + r[1] * gw[1] + r[2] * gw[2];
             }
         }
     }

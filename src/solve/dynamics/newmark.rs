@@ -281,15 +281,11 @@ fn step_loop(
     let mut xt = vec![0.0; n];
     let mut vt = vec![0.0; n];
     let mut y = vec![0.0; n];
-    // The friction load's own solve (THEORY.md §A.11): its right-hand side and scratch.
-    let (mut fric_y, mut fric_scr) = match fric {
-        Some(_) => (vec![0.0; n], vec![0.0; space.scratch_len()]),
-        None => (Vec::new(), Vec::new()),
-    };
     let mut scratch = MultiScratch::new(nm, cap);
     let mut face = super::slices::FaceSolve::new(plan.sys, &plan.groups, space, meshes);
     let sliced = face.is_some();
     let mut twist = super::slices::TwistSolve::new(meshes, &plan.groups);
+    let mut twisted = super::slices::TwistedBranch::new(meshes, &plan.groups);
     let (half, quarter) = (0.5 * dt, 0.25 * dt * dt);
     let mut countdown = every;
     let mut recordings = 0usize;
@@ -349,16 +345,6 @@ fn step_loop(
                 st.e = e0 + m.gap;
             }
         }
-        // Tooth friction (§A.11): its load at the predictor x̃ joins the right-hand side of the
-        // step, so every branch solve below runs unchanged. The fused step solve above has
-        // already turned the residual into y = A⁻¹r; the solve is linear, so the load's share
-        // is solved on its own and added, A⁻¹(r + f) = y + A⁻¹f.
-        if let Some(fr) = fric.as_deref_mut() {
-            fric_y.iter_mut().for_each(|z| *z = 0.0);
-            fr.load(meshes, &steps, &xt, &mut fric_y);
-            space.solve(&mut fric_y, &mut fric_scr);
-            y.iter_mut().zip(&fric_y).for_each(|(yi, zi)| *yi += zi);
-        }
         if let Some(f) = &face {
             f.predict(&mut steps, &xt, &vt, &y);
         } else {
@@ -367,6 +353,13 @@ fn step_loop(
                 st.vt = apply(&m.g, &vt);
                 st.d0 = st.dt + apply(&m.g, &y);
             }
+        }
+        // Tooth friction (§A.11): its load at the predictor x̃ joins the right-hand side of the
+        // step, so every branch solve below runs unchanged. The fused step solve above has
+        // already turned the residual into y = A⁻¹r; the solve is linear, so the load's share
+        // A⁻¹f is added to y and to each d0 = gᵀ(x̃ + y) (precomputed responses, `friction`).
+        if let Some(fr) = fric.as_deref_mut() {
+            fr.load(meshes, &mut steps, &mut y);
         }
         if nm == 1 {
             solve_one(&meshes[0], &mut steps[0], cap[0], a1);
@@ -383,16 +376,21 @@ fn step_loop(
             // One mesh cut into slices: the structured solve, the general one for the steps
             // it hands on; the update needs only A⁻¹g and A⁻¹h (THEORY.md §D.6).
             // The structured solve holds the hub twist itself (rank one on its branch set); a
-            // step it hands on takes the general solve inside the twist's root search.
-            let ok = f.solve(meshes, &mut steps, a1) || {
-                let mut branch = |st: &mut [super::laws::MeshStep]| {
-                    solve_many(meshes, st, cap, a1, &mut scratch)
+            // step it hands on takes the general solve with the twist as an unknown
+            // (`TwistedBranch`), and only if that does not settle the twist's root search.
+            let ok = f.solve(meshes, &mut steps, a1)
+                || twisted
+                    .as_mut()
+                    .is_some_and(|tb| tb.solve(meshes, &mut steps, cap, a1))
+                || {
+                    let mut branch = |st: &mut [super::laws::MeshStep]| {
+                        solve_many(meshes, st, cap, a1, &mut scratch)
+                    };
+                    match twist.as_mut() {
+                        Some(tw) => tw.solve(&mut steps, branch),
+                        None => branch(&mut steps),
+                    }
                 };
-                match twist.as_mut() {
-                    Some(tw) => tw.solve(&mut steps, branch),
-                    None => branch(&mut steps),
-                }
-            };
             if !ok {
                 return Err(DynamicsError::Numeric(format!("the coupled branch solve of {nm} slices found no consistent contact state at t = {t} s")));
             }
@@ -409,10 +407,13 @@ fn step_loop(
             let mut branch = |st: &mut [super::laws::MeshStep]| {
                 nm == 1 || solve_many(meshes, st, cap, a1, &mut scratch)
             };
-            let ok = match twist.as_mut() {
-                Some(tw) => tw.solve(&mut steps, branch),
-                None => branch(&mut steps),
-            };
+            let ok = twisted
+                .as_mut()
+                .is_some_and(|tb| tb.solve(meshes, &mut steps, cap, a1))
+                || match twist.as_mut() {
+                    Some(tw) => tw.solve(&mut steps, branch),
+                    None => branch(&mut steps),
+                };
             if !ok {
                 return Err(DynamicsError::Numeric(format!("the coupled branch solve of {nm} meshes found no consistent contact state at t = {t} s")));
             }

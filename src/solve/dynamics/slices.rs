@@ -565,7 +565,15 @@ impl FaceSolve {
                 break;
             }
         }
-        if !found || (0..n).any(|j| self.state[j] != steps[j].prev.s) {
+        if !found {
+            return false;
+        }
+        if (0..n).any(|j| self.state[j] != steps[j].prev.s) {
+            // A contact change: the general solve takes the step from this branch set (the
+            // root is unique, so the seed only saves its rounds).
+            for (s, st) in steps.iter_mut().zip(&self.state) {
+                s.state = *st;
+            }
             return false;
         }
         for j in 0..n {
@@ -756,6 +764,8 @@ impl TwistSolve {
             base,
             t,
         } = self;
+        #[cfg(test)]
+        count_twist_step(0);
         snap.copy_from_slice(steps);
         for (b, s) in base.iter_mut().zip(steps.iter()) {
             *b = s.e;
@@ -815,5 +825,292 @@ impl TwistSolve {
             }
         }
         false
+    }
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Test switch: runs on this thread take the nested root search of [`TwistSolve`] for
+    /// every step the structured solve hands on (the solve before [`TwistedBranch`]), to
+    /// compare the two.
+    pub(crate) static NESTED_TWIST: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    /// Test counter: steps this thread solved by [`TwistSolve`] and by [`TwistedBranch`].
+    pub(crate) static TWIST_STEPS: std::cell::Cell<[usize; 2]> = const { std::cell::Cell::new([0; 2]) };
+}
+
+#[cfg(test)]
+fn count_twist_step(which: usize) {
+    TWIST_STEPS.with(|c| {
+        let mut v = c.get();
+        v[which] += 1;
+        c.set(v);
+    });
+}
+
+/// The exact branch solve of a step's springs with the hub twists of the sliced meshes as
+/// extra unknowns (THEORY.md §D.6, "The hub twist in the step"): with the branch set fixed the
+/// slices' laws are affine in (δ, t) and the twist equation t_G = c_G·Σ_{j∈G} k_j(δ_j − e_j −
+/// t_G − s_j b) is linear, so the (m + n_G)-square system
+///
+/// ```text
+/// δ + C (diag(α − κ) δ + β − K t) = d0,    (1 + c_G Σ_G k_j) t_G − c_G Σ_G k_j δ_j = c_G Σ_G b_el,j
+/// ```
+///
+/// (K_jG = k_j for the active slices of mesh G; b_el,j = −k_j(e_j + s_j b)) is the branch solve
+/// of §E.1 with the twist's row and column, the Sherman–Morrison term c_G·11ᵀ of the slice
+/// compliance kept as one unknown. It is the stationarity condition of the potential Ψ(δ, t) of
+/// §D.6, jointly strictly convex, so the active-set rounds find its unique root as before. A
+/// step where a slice changes branch takes the discrete gradient of §E.4 on the same
+/// unknowns: Newton on the (m + n_G) system from the trapezoidal root, branches kept, as
+/// `crossing::refine` does without the twist. One solve per step, no search over t: the nested
+/// root search of [`TwistSolve`] is left as the fallback for a step whose rounds do not settle
+/// (it has the enumeration and the convex Newton behind it) and for runs with an FDF law.
+#[derive(Clone, Debug)]
+pub(crate) struct TwistedBranch {
+    groups: Vec<(usize, usize, f64)>,
+    /// Index into `groups` of each spring's mesh (`usize::MAX` outside the twisted meshes).
+    of: Vec<usize>,
+    a: Vec<f64>,
+    rhs: Vec<f64>,
+    x: Vec<f64>,
+    dx: Vec<f64>,
+    state: Vec<i8>,
+    /// Per spring: α − κ (or df̃/dδ), β (or f̃), the elastic slope k·|s|, and −∂f̃/∂t.
+    d: Vec<f64>,
+    b: Vec<f64>,
+    k: Vec<f64>,
+    kt: Vec<f64>,
+}
+
+impl TwistedBranch {
+    /// For the run's springs `meshes` in their `groups`; `None` when no sliced mesh has a twist
+    /// or a mesh has the FDF law (its own solve, `super::fdf`).
+    pub(crate) fn new(
+        meshes: &[super::laws::MeshRt],
+        groups: &[(usize, usize)],
+    ) -> Option<TwistedBranch> {
+        #[cfg(test)]
+        if NESTED_TWIST.with(|c| c.get()) {
+            return None;
+        }
+        if super::fdf::any(meshes) {
+            return None;
+        }
+        let tw: Vec<(usize, usize, f64)> = groups
+            .iter()
+            .filter(|&&(start, len)| len > 1 && meshes[start].twist > 0.0)
+            .map(|&(start, len)| (start, len, meshes[start].twist))
+            .collect();
+        if tw.is_empty() {
+            return None;
+        }
+        let m = meshes.len();
+        let nn = m + tw.len();
+        let mut of = vec![usize::MAX; m];
+        for (gi, &(start, len, _)) in tw.iter().enumerate() {
+            of[start..start + len].iter_mut().for_each(|g| *g = gi);
+        }
+        Some(TwistedBranch {
+            groups: tw,
+            of,
+            a: vec![0.0; nn * nn],
+            rhs: vec![0.0; nn],
+            x: vec![0.0; nn],
+            dx: vec![0.0; nn],
+            state: vec![1; m],
+            d: vec![0.0; m],
+            b: vec![0.0; m],
+            k: vec![0.0; m],
+            kt: vec![0.0; m],
+        })
+    }
+
+    /// The twist (m) of spring `j` in the unknowns `x`.
+    #[inline(always)]
+    fn twist_of(of: &[usize], x: &[f64], m: usize, j: usize) -> f64 {
+        match of[j] {
+            usize::MAX => 0.0,
+            g => x[m + g],
+        }
+    }
+
+    /// The linear solve of the branch set `self.state` (type doc) into `self.x`.
+    fn linear(
+        &mut self,
+        meshes: &[super::laws::MeshRt],
+        steps: &[super::laws::MeshStep],
+        cap: &[f64],
+        a1: f64,
+    ) -> bool {
+        let m = meshes.len();
+        let nn = m + self.groups.len();
+        for j in 0..m {
+            let st = self.state[j];
+            let (al, be) = super::laws::alpha_beta(&meshes[j], &steps[j], st, a1);
+            self.d[j] = al - meshes[j].kappa;
+            self.b[j] = be;
+            self.k[j] = if st != 0 { steps[j].k } else { 0.0 };
+        }
+        for i in 0..m {
+            let row = &mut self.a[i * nn..(i + 1) * nn];
+            row[m..].iter_mut().for_each(|v| *v = 0.0);
+            let mut r = steps[i].d0;
+            for j in 0..m {
+                let cij = cap[i * m + j];
+                r -= cij * self.b[j];
+                row[j] = cij * self.d[j] + if i == j { 1.0 } else { 0.0 };
+                if self.of[j] != usize::MAX {
+                    row[m + self.of[j]] -= cij * self.k[j];
+                }
+            }
+            self.rhs[i] = r;
+        }
+        for (gi, &(start, len, c)) in self.groups.iter().enumerate() {
+            let row = &mut self.a[(m + gi) * nn..(m + gi + 1) * nn];
+            row.iter_mut().for_each(|v| *v = 0.0);
+            let (mut ks, mut bel) = (0.0, 0.0);
+            for j in start..start + len {
+                let kj = self.k[j];
+                row[j] = -c * kj;
+                ks += kj;
+                bel -= kj * (steps[j].e + f64::from(self.state[j]) * meshes[j].b);
+            }
+            row[m + gi] = 1.0 + c * ks;
+            self.rhs[m + gi] = c * bel;
+        }
+        super::crossing::gauss(nn, &mut self.a, &mut self.rhs, &mut self.x)
+    }
+
+    /// Newton on the discrete-gradient system of a step with contact changes (type doc) from
+    /// the trapezoidal root in `self.x`, the branches `self.state` kept; false when a Newton
+    /// matrix is singular.
+    fn refine(
+        &mut self,
+        meshes: &[super::laws::MeshRt],
+        steps: &[super::laws::MeshStep],
+        cap: &[f64],
+        a1: f64,
+    ) -> bool {
+        let m = meshes.len();
+        let nn = m + self.groups.len();
+        // The stopping rule of `crossing::refine` (quadratic convergence: 3–5 rounds).
+        let scale = steps.iter().map(|s| s.d0.abs()).fold(0.0, f64::max)
+            + meshes.iter().map(|m| m.b).fold(0.0, f64::max);
+        for _ in 0..30 {
+            for j in 0..m {
+                let t = Self::twist_of(&self.of, &self.x, m, j);
+                let (f, df) = super::crossing::law_at(
+                    &meshes[j],
+                    &steps[j],
+                    self.state[j],
+                    self.x[j],
+                    steps[j].e + t,
+                    a1,
+                );
+                self.b[j] = f;
+                self.d[j] = df;
+                self.kt[j] = df - (meshes[j].c * a1 - meshes[j].kappa);
+            }
+            for i in 0..m {
+                let row = &mut self.a[i * nn..(i + 1) * nn];
+                row[m..].iter_mut().for_each(|v| *v = 0.0);
+                let mut r = steps[i].d0 - self.x[i];
+                for j in 0..m {
+                    let cij = cap[i * m + j];
+                    r -= cij * self.b[j];
+                    row[j] = cij * self.d[j] + if i == j { 1.0 } else { 0.0 };
+                    if self.of[j] != usize::MAX {
+                        row[m + self.of[j]] -= cij * self.kt[j];
+                    }
+                }
+                self.rhs[i] = r;
+            }
+            for (gi, &(start, len, c)) in self.groups.iter().enumerate() {
+                let row = &mut self.a[(m + gi) * nn..(m + gi + 1) * nn];
+                row.iter_mut().for_each(|v| *v = 0.0);
+                let t = self.x[m + gi];
+                let (mut ks, mut fel) = (0.0, 0.0);
+                for j in start..start + len {
+                    let kj = self.k[j];
+                    row[j] = -c * kj;
+                    ks += kj;
+                    let s = f64::from(self.state[j]);
+                    fel += kj * (self.x[j] - steps[j].e - t - s * meshes[j].b);
+                }
+                row[m + gi] = 1.0 + c * ks;
+                self.rhs[m + gi] = c * fel - t;
+            }
+            if !super::crossing::gauss(nn, &mut self.a, &mut self.rhs, &mut self.dx) {
+                return false;
+            }
+            let mut step = 0.0f64;
+            for (x, d) in self.x.iter_mut().zip(&self.dx) {
+                *x += d;
+                step = step.max(d.abs());
+            }
+            if step <= 1e-15 * scale {
+                break;
+            }
+        }
+        true
+    }
+
+    /// Solve the step `steps` (predictor values, offsets e without the twist; `state` the
+    /// starting branch set) with the mesh compliance `cap` (m×m); false, with `steps`
+    /// untouched, when the active-set rounds do not settle or a matrix is singular (the caller
+    /// then takes [`TwistSolve`]). On success each slice of a twisted mesh holds its twist in
+    /// `twist` and `e`.
+    pub(crate) fn solve(
+        &mut self,
+        meshes: &[super::laws::MeshRt],
+        steps: &mut [super::laws::MeshStep],
+        cap: &[f64],
+        a1: f64,
+    ) -> bool {
+        use super::laws::classify;
+        let m = meshes.len();
+        for (st, s) in self.state.iter_mut().zip(steps.iter()) {
+            *st = s.state;
+        }
+        let mut found = false;
+        for _ in 0..4 * m + 8 {
+            if !self.linear(meshes, steps, cap, a1) {
+                return false;
+            }
+            let mut consistent = true;
+            for j in 0..m {
+                let t = Self::twist_of(&self.of, &self.x, m, j);
+                let cl = classify(self.x[j] - steps[j].e - t, meshes[j].b);
+                if cl != self.state[j] {
+                    consistent = false;
+                    self.state[j] = cl;
+                }
+            }
+            if consistent {
+                found = true;
+                break;
+            }
+        }
+        if !found {
+            return false;
+        }
+        let crossing = (0..m).any(|j| self.state[j] != steps[j].prev.s);
+        if crossing && !self.refine(meshes, steps, cap, a1) {
+            return false;
+        }
+        #[cfg(test)]
+        count_twist_step(1);
+        for j in 0..m {
+            if self.of[j] != usize::MAX {
+                let t = self.x[m + self.of[j]];
+                steps[j].e += t;
+                steps[j].twist = t;
+            }
+            let (d, s) = (self.x[j], self.state[j]);
+            let f = (crossing && s != steps[j].prev.s)
+                .then(|| super::crossing::fbar(&meshes[j], &steps[j], s, d));
+            super::laws::finish(&meshes[j], &mut steps[j], d, s, a1, f);
+        }
+        true
     }
 }

@@ -547,3 +547,184 @@ fn a_damped_steady_run_of_twisting_slices_settles_on_the_face_statics() {
         assert_eq!(loads[j], 0.0, "slice {j} stays open");
     }
 }
+
+#[test]
+fn the_twisted_branch_solve_equals_the_nested_root_search_on_synthetic_steps() {
+    // `synthetic`'s 10 springs as the slices of one mesh with a hub twist c = 1e-9 m/N in
+    // series (c·Σk ≈ 1; the paper's 20 mm bores give 2 for the pair springs), each spring
+    // starting the step on a random branch, so every step has contact changes (§E.4's discrete
+    // gradient) — far more than a run has. `TwistedBranch` solves δ and t together;
+    // `TwistSolve` searches t around the twist-free solve (`solve_many`). (1) The new root
+    // solves the step's equations — δ + C f̃(δ, t) = d0 and t = c·Σ f_el — to roundoff, 1e-12 of
+    // the largest |δ|, at every seed. (2) It equals the nested search's root to the search's
+    // tolerance (1e-12 of the twist equation, times the step system's condition ≤ 10): 1e-10 of
+    // the largest |δ| and |f|. With contact changes the twist's end-point law t = c·F_el is not
+    // the gradient of the discrete potential, so such a step can have a second root: where the
+    // nested search takes its branches at the final t and the joint solve at its trapezoidal
+    // root, one slice at a dead-zone edge may land on the other side (measured: 1 of 59 steps,
+    // seed 8, one slice drive against free, twist 0.18 % apart). At most 2 of 59 may differ.
+    use crate::solve::contact::Prev;
+    let a1 = 2.0 / 1e-5;
+    let m = 10;
+    let c = 1e-9;
+    let (mut crossed, mut differ) = (0, 0);
+    for seed in 1..60u64 {
+        let (mut meshes, mut steps, cap) = synthetic(m, seed);
+        meshes[0].twist = c;
+        let mut s = seed.wrapping_mul(977);
+        let mut rnd = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (mm, st) in meshes.iter().zip(steps.iter_mut()) {
+            let side = (3.0 * rnd()).floor() as i8 - 1;
+            let r = match side {
+                0 => mm.b * (2.0 * rnd() - 1.0),
+                sd => f64::from(sd) * (mm.b + 2e-6 * rnd()),
+            };
+            let f = if side == 0 {
+                0.0
+            } else {
+                st.k * (r - f64::from(side) * mm.b)
+            };
+            st.prev = Prev { r, f, s: side };
+            st.state = side;
+            st.twist = 1e-6 * rnd();
+        }
+        let groups = vec![(0usize, m)];
+        let mut a = steps.clone();
+        let mut tb = slices::TwistedBranch::new(&meshes, &groups).unwrap();
+        assert!(tb.solve(&meshes, &mut a, &cap, a1), "seed {seed}");
+        let mut b = steps.clone();
+        let mut sc = laws::MultiScratch::new(m, &cap);
+        let mut ts = slices::TwistSolve::new(&meshes, &groups).unwrap();
+        assert!(
+            ts.solve(&mut b, |st| laws::solve_many(
+                &meshes, st, &cap, a1, &mut sc
+            )),
+            "seed {seed}"
+        );
+        let dmax = b.iter().fold(0.0f64, |x, s| x.max(s.delta.abs()));
+        let fmax = b.iter().fold(0.0f64, |x, s| x.max(s.total.abs()));
+        // (1) The step's equations at the new root (the crossing law of each slice with its
+        // offset e_j + t).
+        let f: Vec<f64> = (0..m)
+            .map(|j| {
+                let e = steps[j].e + a[j].twist;
+                crossing::law_at(&meshes[j], &steps[j], a[j].state, a[j].delta, e, a1).0
+            })
+            .collect();
+        for i in 0..m {
+            let cf: f64 = (0..m).map(|j| cap[i * m + j] * f[j]).sum();
+            let r = a[i].delta + cf - steps[i].d0;
+            assert!(r.abs() <= 1e-12 * dmax, "seed {seed}: {r}");
+            assert_eq!(a[i].twist, a[0].twist, "one twist per mesh");
+        }
+        let fel: f64 = a.iter().map(|s| s.elastic).sum();
+        assert!((a[0].twist - c * fel).abs() <= 1e-12 * dmax, "seed {seed}");
+        // (2) Against the nested search.
+        let same = a.iter().zip(&b).all(|(x, y)| {
+            x.state == y.state
+                && (x.delta - y.delta).abs() <= 1e-10 * dmax
+                && (x.twist - y.twist).abs() <= 1e-10 * dmax
+                && (x.total - y.total).abs() <= 1e-10 * fmax
+                && (x.corr - y.corr).abs() <= 1e-10 * fmax
+        });
+        differ += usize::from(!same);
+        crossed += usize::from(steps.iter().zip(&a).any(|(s0, s1)| s1.state != s0.prev.s));
+    }
+    eprintln!("{crossed} of 59 steps change contact; {differ} differ from the nested search");
+    assert!(crossed > 50, "{crossed}");
+    assert!(differ <= 2, "{differ}");
+}
+
+#[test]
+fn ten_twisting_slices_run_as_the_nested_root_search_did_and_never_need_it() {
+    // The twelve-slice rattle's set-up (torque stepped 100 → 10 N·m at 3000 rpm, no damping)
+    // with 10 slices, a 20 µm misalignment and the hub twist in series, and the paper run-up's
+    // first 0.05 s with 10 slices: run once with the twist solved as an unknown of the branch
+    // solve (`TwistedBranch`) and once with the nested root search of before (`TwistSolve`).
+    // Same equations, so every slice load agrees to the search's tolerance (1e-12 of the twist
+    // equation): 1e-10 of the largest load. No step of the new run may take the nested search.
+    let (_, sys) = paper_system();
+    let k = paper_table();
+    let n = 10;
+    let probes: Vec<Probe> = (0..n)
+        .map(|j| Probe::mesh("pinion/wheel", MeshQuantity::SliceLoad(j)))
+        .collect();
+    let mut law = MeshLaw::table(k.clone());
+    law.damping = Some(MeshDamping::Constant(0.0));
+    law.slices = Some(FaceSlices {
+        count: n,
+        crowning: 0.0,
+        misalignment: 20e-6,
+    });
+    let rattle = DynamicsParams {
+        meshes: vec![law],
+        torque: Some(TorqueProfile::Ramp {
+            from: 100.0,
+            to: 10.0,
+            duration: 0.0,
+        }),
+        reduction: Reduction::Cutoff(20_000.0),
+        envelopes: false,
+        probes: probes.clone(),
+        ..DynamicsParams::default()
+    };
+    let mut runup = bench::paper_params(&sys, &k, Reduction::Cutoff(20_000.0));
+    runup.meshes[0].slices = Some(FaceSlices::new(n));
+    runup.probes = probes;
+    let cases = [
+        (
+            "rattle",
+            rattle,
+            SpeedProfile::Constant {
+                speed: 3000.0 * RPM,
+                duration: 0.02,
+            },
+        ),
+        (
+            "run-up",
+            runup,
+            SpeedProfile::Runup {
+                from: 1000.0 * RPM,
+                to: 15000.0 * RPM,
+                duration: 0.05,
+            },
+        ),
+    ];
+    for (name, p, sweep) in cases {
+        slices::TWIST_STEPS.with(|c| c.set([0; 2]));
+        let new = simulate(&sys, &sweep, &p, &Control::none()).unwrap();
+        let counts = slices::TWIST_STEPS.with(|c| c.get());
+        slices::NESTED_TWIST.with(|c| c.set(true));
+        let old = simulate(&sys, &sweep, &p, &Control::none());
+        slices::NESTED_TWIST.with(|c| c.set(false));
+        let old = old.unwrap();
+        let scale = old
+            .probes
+            .iter()
+            .flat_map(|p| &p.values)
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut worst = 0.0f64;
+        for (pa, pb) in new.probes.iter().zip(&old.probes) {
+            for (x, y) in pa.values.iter().zip(&pb.values) {
+                worst = worst.max((x - y).abs() / scale);
+            }
+        }
+        eprintln!(
+            "{name}: {} steps, {} by TwistedBranch, {} nested; worst load difference {worst:.2e} of the largest; energy error {:.2e} (new) vs {:.2e} (nested); loss share {:.3}",
+            new.run.steps,
+            counts[1],
+            counts[0],
+            new.run.energy.energy_error,
+            old.run.energy.energy_error,
+            new.meshes[0].contact_loss_share
+        );
+        assert!(worst <= 1e-9, "{name}: {worst}");
+        assert_eq!(counts[0], 0, "{name}: no step takes the nested search");
+        assert!(counts[1] > 0, "{name}: some steps change contact");
+    }
+}
