@@ -317,10 +317,13 @@ fn paper_gearbox_loss_is_iso_s_mu_h_v_p_single_spring_and_ten_slices() {
         // gap of §D.6), so the uniform narrow-face share misses by 2.8 %: 4 % until that lands.
         let bound = if slices == 1 { 0.02 } else { 0.04 };
         assert!(dev.abs() < bound, "{slices}: {dev}");
-        // Roundoff of the balance with the friction's work booked (the issue-13 bound); the
-        // sliced mesh solves the gear bodies' hub twist each step by a root search to its
-        // tolerance (§D.6; the twelve-slice rattle measures 1.4e-5 reduced), so 1e-4 there.
-        let bound = if slices == 1 { 1e-9 } else { 1e-4 };
+        // Roundoff of the balance with the friction's work booked (the issue-13 bound). The
+        // sliced mesh's hub twist follows the end-of-step elastic forces, which is not the
+        // discrete gradient on a step where a slice changes contact (THEORY.md §D.6, "not
+        // energy-consistent"): a residual per contact change, independent of the solver (the
+        // joint solve and the former root search give the same); measured 1.1e-6 here with the
+        // twist as an unknown of the branch solve, so 1e-5 (was 1e-4, blamed on the search).
+        let bound = if slices == 1 { 1e-9 } else { 1e-5 };
         assert!(r.run.energy.energy_error < bound, "{:?}", r.run.energy);
     }
 }
