@@ -388,7 +388,7 @@ fn collect_faces(
 /// w = c/(1 + cΣa)) is eliminated on the branch set: D → D − w a aᵀ and β → β − wB a, still
 /// rank 2 + diagonal, so the same O(m) solve (THEORY.md §D.6). Exact, as the m×m solve; a step
 /// where a slice changes branch, or whose active set does not settle, is handed to the general
-/// solve (`laws::solve_many`, inside [`TwistSolve`] when there is a twist).
+/// solve ([`TwistedBranch`] when there is a twist, `laws::solve_many` otherwise).
 #[derive(Clone, Debug)]
 pub(crate) struct FaceSolve {
     g: Vec<(usize, f64)>,
