@@ -139,6 +139,42 @@ pub struct MeshCoupling {
     /// §A.10): the part of 1/mesh_stiffness shared by the whole face; 0 when not known.
     #[serde(default)]
     pub hub_compliance: f64,
+    /// The mesh cut into slices across the face for modes and Campbell diagrams (THEORY.md
+    /// §D.6): its tilt and coupling stiffness in the stiffness matrix; `None`: one spring.
+    #[serde(default)]
+    pub face: Option<MeshFace>,
+}
+
+/// The stiffness of a mesh cut into slices across the face, beyond its translational
+/// `mesh_stiffness` (THEORY.md §D.6): the mesh adds k g gᵀ + k_gh (g hᵀ + h gᵀ) + k_hh h hᵀ,
+/// h the tilt functional (τ = hᵀq, the growth of the compression across the face, m/m).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MeshFace {
+    /// Tilt functional h as (global DOF, value) pairs (rad⁻¹·… : m/m per rad of tilt).
+    pub h: Vec<(usize, f64)>,
+    /// Coupling stiffness between the deflection δ = gᵀq and the tilt τ (N; Σ k_j ζ_j).
+    pub k_gh: f64,
+    /// Tilt stiffness (N·m; Σ k_j ζ_j², k b²/12 for a uniform face).
+    pub k_hh: f64,
+}
+
+impl MeshFace {
+    /// Twice the strain energy of the face's tilt and coupling terms, 2 k_gh δ τ + k_hh τ²
+    /// (J·2), for the deflection `delta` (m) and tilt `tau` (m/m).
+    pub fn energy2(&self, delta: f64, tau: f64) -> f64 {
+        2.0 * self.k_gh * delta * tau + self.k_hh * tau * tau
+    }
+
+    /// Append k_gh (g hᵀ + h gᵀ) + k_hh h hᵀ for the mesh vector `g` to triplets `t`.
+    pub fn add_to(&self, t: &mut Vec<sparse::Entry>, g: &[(usize, f64)]) {
+        for &(i, a) in g {
+            for &(j, b) in &self.h {
+                t.push(faer::sparse::Triplet::new(i, j, self.k_gh * a * b));
+                t.push(faer::sparse::Triplet::new(j, i, self.k_gh * a * b));
+            }
+        }
+        sparse::add_rank_one(t, &self.h, self.k_hh);
+    }
 }
 
 /// Springs and dampers from a node to ground (a bearing).
@@ -253,6 +289,9 @@ impl System {
         let mut t = sparse::triplets_of(&self.stiffness);
         for m in &self.meshes {
             sparse::add_rank_one(&mut t, &m.g, m.mesh_stiffness);
+            if let Some(f) = &m.face {
+                f.add_to(&mut t, &m.g);
+            }
         }
         sparse::from_triplets(self.n_dof, &t)
     }

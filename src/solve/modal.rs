@@ -237,6 +237,11 @@ pub fn strain_energy_shares(sys: &System, q: &[f64]) -> EnergyShares {
     for (i, m) in sys.meshes.iter().enumerate() {
         let d: f64 = m.g.iter().map(|&(j, v)| v * q[j]).sum();
         e.meshes[i] = 0.5 * m.mesh_stiffness * d * d;
+        // A sliced mesh's tilt and coupling terms (THEORY.md §D.6).
+        if let Some(f) = &m.face {
+            let tau: f64 = f.h.iter().map(|&(j, v)| v * q[j]).sum();
+            e.meshes[i] += 0.5 * f.energy2(d, tau);
+        }
     }
     for (i, b) in sys.bearings.iter().enumerate() {
         e.bearings[i] = (0..6)

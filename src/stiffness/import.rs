@@ -385,6 +385,7 @@ pub fn import_ste_rows(
         ste: PhaseTable::new(torques.clone(), n, ste_v)?,
         k: PhaseTable::new(torques, n, k_v)?,
         base_radius: rb,
+        face: None,
     };
     Ok((table, skipped))
 }

@@ -126,6 +126,9 @@ pub struct SteResult {
     pub k_tangent: Vec<f64>,
     /// Load per slice (N): `slice_load[i][n * slices + j]` for tooth pair n, slice j at position i.
     pub slice_load: Vec<Vec<f64>>,
+    /// Stiffness of each loaded contact (N/m, 0 when unloaded), indexed as `slice_load`: the
+    /// tangent stiffness split across the face (`super::face`).
+    pub slice_tangent: Vec<Vec<f64>>,
     /// Number of tooth pairs n in `slice_load` (–).
     pub pairs: usize,
     /// Number of slices across the face (–).
@@ -225,6 +228,7 @@ impl SteResult {
             ste: PhaseTable::new(vec![self.torque], self.ste.len(), self.ste.clone())?,
             k: PhaseTable::new(vec![self.torque], self.k.len(), self.k.clone())?,
             base_radius: self.force.recip() * self.torque,
+            face: Some(self.face_shares()),
         })
     }
 }
@@ -238,6 +242,10 @@ pub struct SteTable {
     pub k: PhaseTable,
     /// Pinion base radius r_b1 (m).
     pub base_radius: f64,
+    /// The LTCA's split of the stiffness across the face over phase and torque (THEORY.md
+    /// §D.6), for a 3D mesh cut into slices; `None` for an imported table.
+    #[serde(skip)]
+    pub face: Option<super::face::FaceShares>,
 }
 
 impl SteTable {
@@ -435,6 +443,18 @@ impl MeshModel {
         (f64::INFINITY, 0.0, 0)
     }
 
+    /// The load share P_j/F and the tangent share of each face slice (summed over the tooth
+    /// pairs) at position `i` under force `f` (N), into `load` and `tangent` (`super::face`).
+    fn face_row(&self, i: usize, f: f64, load: &mut [f64], tangent: &mut [f64]) {
+        let (dp, ks, active) = self.solve_pairs(i, f);
+        let a = self.offsets[i];
+        for q in a..a + active {
+            let j = self.index[q] % self.slices;
+            load[j] += self.stiff[q] * (dp - self.gap[q]) / f;
+            tangent[j] += self.stiff[q] / ks;
+        }
+    }
+
     /// Approach δ (m) and tangent stiffness (N/m) at position `i` under force `f` (N), the hub
     /// twist in series with the contacts; the loaded prefix length too.
     #[inline]
@@ -459,6 +479,7 @@ pub fn ste(pair: &Pair, opts: &SteOptions) -> Result<SteResult, StiffnessError> 
     let model = MeshModel::new(pair, opts)?;
     let f = opts.torque / pair.pinion.base_radius;
     let n = model.positions;
+    let mut tangents = Vec::with_capacity(n);
     let (mut ste, mut k, mut kt, mut loads) = (
         Vec::with_capacity(n),
         Vec::with_capacity(n),
@@ -470,11 +491,13 @@ pub fn ste(pair: &Pair, opts: &SteOptions) -> Result<SteResult, StiffnessError> 
         let (d, ks, active) = model.solve(i, f);
         let dp = d - (model.hub[0] + model.hub[1]) * f;
         let mut load = vec![0.0; model.pairs * model.slices];
+        let mut tangent = vec![0.0; model.pairs * model.slices];
         let mut part = [0.0; 12];
         let a = model.offsets[i];
         for q in a..a + active {
             let p = model.stiff[q] * (dp - model.gap[q]);
             load[model.index[q]] = p;
+            tangent[model.index[q]] = model.stiff[q];
             // δ = Σ P_j g_j / F + Σ_c Σ_j P_j² c_j,c / F + c_hub F (module doc).
             let c = &model.comp[q];
             let w = p * p / f;
@@ -491,6 +514,7 @@ pub fn ste(pair: &Pair, opts: &SteOptions) -> Result<SteResult, StiffnessError> 
         k.push(f / d);
         kt.push(ks);
         loads.push(load);
+        tangents.push(tangent);
         parts.push(part);
     }
     Ok(SteResult {
@@ -501,6 +525,7 @@ pub fn ste(pair: &Pair, opts: &SteOptions) -> Result<SteResult, StiffnessError> 
         k,
         k_tangent: kt,
         slice_load: loads,
+        slice_tangent: tangents,
         pairs: model.pairs,
         slices: model.slices,
         slice_width: model.slice_width,
@@ -528,28 +553,50 @@ pub fn ste_table(
     let model = MeshModel::new(pair, opts)?;
     let rb = pair.pinion.base_radius;
     let n = model.positions;
-    let rows: Vec<(Vec<f64>, Vec<f64>)> = torques
+    let ns = model.slices;
+    let rows: Vec<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> = torques
         .par_iter()
         .map(|&t| {
             let f = t / rb;
-            (0..n)
-                .map(|i| {
-                    let d = model.solve(i, f).0;
-                    (d, f / d)
-                })
-                .unzip()
+            let (mut ste, mut k) = (Vec::with_capacity(n), Vec::with_capacity(n));
+            let (mut load, mut tangent) = (vec![0.0; n * ns], vec![0.0; n * ns]);
+            for i in 0..n {
+                let d = model.solve(i, f).0;
+                ste.push(d);
+                k.push(f / d);
+                model.face_row(
+                    i,
+                    f,
+                    &mut load[i * ns..(i + 1) * ns],
+                    &mut tangent[i * ns..(i + 1) * ns],
+                );
+            }
+            (ste, k, load, tangent)
         })
         .collect();
     let mut ste_v = Vec::with_capacity(n * torques.len());
     let mut k_v = Vec::with_capacity(n * torques.len());
-    for (s, k) in rows {
+    let share = || super::face::FaceShare {
+        torques: torques.to_vec(),
+        positions: n,
+        slices: ns,
+        values: Vec::with_capacity(n * ns * torques.len()),
+    };
+    let mut face = super::face::FaceShares {
+        load: share(),
+        tangent: share(),
+    };
+    for (s, k, l, t) in rows {
         ste_v.extend(s);
         k_v.extend(k);
+        face.load.values.extend(l);
+        face.tangent.values.extend(t);
     }
     Ok(SteTable {
         ste: PhaseTable::new(torques.to_vec(), n, ste_v)?,
         k: PhaseTable::new(torques.to_vec(), n, k_v)?,
         base_radius: rb,
+        face: Some(face),
     })
 }
 

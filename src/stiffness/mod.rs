@@ -12,6 +12,7 @@
 //! δ = r_b1 × pinion rotation, force F = T / r_b1). A 3D mesh spring acting along the contact
 //! normal, inclined by the base helix angle β_b, has k_n = k / cos² β_b (THEORY §A.6).
 
+pub mod face;
 pub mod fdf;
 pub mod import;
 pub mod iso6336;
@@ -19,6 +20,7 @@ pub mod ltca;
 pub mod modify;
 pub mod tooth;
 
+pub use face::{FaceBasis, FaceShare, FaceShares};
 pub use fdf::{FdfError, ForceDeflection};
 pub use import::{import_ste, import_ste_rows, AngleUnit, ImportError, ImportOptions, LengthUnit};
 pub use iso6336::{iso6336, Iso6336, Iso6336Options};

@@ -259,6 +259,7 @@ impl<'a> Assembly<'a> {
                 face_width: g1.face_width.min(g2.face_width),
                 driving: m.driving,
                 hub_compliance: m.hub_compliance,
+                face: None,
             });
         }
     }

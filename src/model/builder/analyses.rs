@@ -158,6 +158,7 @@ impl Gearbox {
                 ste: table(|r| &r.ste)?,
                 k: table(|r| &r.k)?,
                 base_radius: rows[0].torque / rows[0].force,
+                face: Some(crate::stiffness::FaceShares::from_rows(&rows)),
             },
             misalignments,
         ))

@@ -75,6 +75,7 @@ mod audit;
 mod bench;
 mod convex;
 mod crossing;
+mod face_modes;
 mod fdf;
 mod friction;
 mod lanes;
@@ -90,6 +91,7 @@ pub mod slices;
 mod space;
 
 pub use bench::bench_cases;
+pub use face_modes::{at_face_slices, face_stiffness};
 pub use fdf::at_tangent_stiffness;
 #[cfg(test)]
 pub(crate) use fixtures::{
@@ -261,6 +263,12 @@ pub struct MeshLaw {
     /// line of action at the contact points and the mesh power loss; `None`: frictionless.
     #[serde(default)]
     pub friction: Option<crate::solve::friction::ToothFriction>,
+    /// The LTCA's split of the stiffness across the face over phase and torque (THEORY.md
+    /// §D.6; an STE's or STE table's `face_shares`, load basis for the secant law, tangent
+    /// basis for `law: "tangent"`): with `slices` > 1 each slice takes k(φ, T)·w_j(φ, T), and
+    /// `slices` may not exceed the LTCA's slices; `None`: each slice k/n.
+    #[serde(default)]
+    pub face: Option<crate::stiffness::FaceShare>,
 }
 
 /// Structural damping of the run.
@@ -375,6 +383,8 @@ mod fixtures;
 mod tests;
 #[cfg(test)]
 mod tests_energy;
+#[cfg(test)]
+mod tests_face;
 #[cfg(test)]
 mod tests_fdf;
 #[cfg(test)]

@@ -212,7 +212,7 @@ pub(crate) fn prepare(sys: &System, p: &DynamicsParams) -> Result<Prep, Dynamics
                 .map(|&(i, v)| (i, v / cb))
                 .collect();
         let faces = law.slices.unwrap_or_default();
-        faces.validate(&m.name)?;
+        faces.validate(&m.name, law.face.as_ref())?;
         let whole = MeshPrep {
             name: m.name.clone(),
             k,
@@ -238,6 +238,7 @@ pub(crate) fn prepare(sys: &System, p: &DynamicsParams) -> Result<Prep, Dynamics
             whole,
             &faces,
             t0.abs() * torque_ratio,
+            law.face.as_ref(),
         )?);
     }
     // Reference force, relieved of rigid rolling.

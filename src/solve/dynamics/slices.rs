@@ -77,17 +77,36 @@ impl FaceSlices {
         }
     }
 
-    /// Refuse a count outside 1–50 or a negative/non-finite crowning or non-finite
-    /// misalignment for mesh `mesh`.
-    pub fn validate(&self, mesh: &str) -> Result<(), DynamicsError> {
-        if !(1..=MAX_SLICES).contains(&self.count) {
-            return Err(DynamicsError::MeshLaw {
-                mesh: mesh.to_string(),
-                what: "slices",
-                value: self.count as f64,
-                unit: "",
-                range: "1–50 (whole number; the LTCA's face resolution)",
-            });
+    /// Refuse a count outside the allowed range or a negative/non-finite crowning or non-finite
+    /// misalignment for mesh `mesh`. With the LTCA's split of the stiffness across the face
+    /// (`share`, more than one slice) the range is 1 to the LTCA's slices: a slice spring never
+    /// narrower than the LTCA's slices that give it its stiffness; otherwise 1–[`MAX_SLICES`].
+    pub fn validate(
+        &self,
+        mesh: &str,
+        share: Option<&crate::stiffness::FaceShare>,
+    ) -> Result<(), DynamicsError> {
+        match share.filter(|s| s.slices > 1) {
+            Some(s) if !(1..=s.slices).contains(&self.count) => {
+                return Err(DynamicsError::Slices {
+                    mesh: mesh.to_string(),
+                    message: format!(
+                        "`slices` {} is outside the allowed range 1–{} (whole number; the LTCA of the mesh's stiffness has {} slices across the face, and a slice spring takes its stiffness from them)",
+                        self.count, s.slices, s.slices
+                    ),
+                });
+            }
+            Some(_) => {}
+            None if !(1..=MAX_SLICES).contains(&self.count) => {
+                return Err(DynamicsError::MeshLaw {
+                    mesh: mesh.to_string(),
+                    what: "slices",
+                    value: self.count as f64,
+                    unit: "",
+                    range: "1–50 (whole number; the LTCA's default face resolution)",
+                });
+            }
+            None => {}
         }
         if !(self.crowning.is_finite() && self.crowning >= 0.0) {
             return Err(DynamicsError::MeshLaw {
@@ -175,16 +194,79 @@ pub fn pair_stiffness(k: f64, c_hub: f64) -> f64 {
     k / (1.0 - c_hub * k)
 }
 
+/// The stiffness law of each of `n` slices of a mesh whose whole law (the tooth pairs', normal)
+/// is `pairs`: with the LTCA's split `share` (more than one LTCA slice) slice j takes
+/// k_j(φ, T) = k(φ, T)·w_j(φ, T), w_j the LTCA slices' shares in its width ([`FaceShare::coarsen`])
+/// read at the law's own phases and torques (linear in phase, so Σ_j k_j = k at every phase to
+/// roundoff); without it, k/n (THEORY.md §D.6). `torque` (N·m, pinion) reads the share of a law
+/// at one torque.
+pub(crate) fn slice_laws(
+    pairs: &KLaw,
+    n: usize,
+    share: Option<&crate::stiffness::FaceShare>,
+    torque: f64,
+) -> Vec<KLaw> {
+    let Some(s) = share.filter(|s| s.slices > 1 && n > 1) else {
+        let share = 1.0 / n as f64;
+        return vec![mapped_law(pairs, |v| v * share); n];
+    };
+    // Per slice, the share row over the LTCA positions at `t`, read at `m` phases.
+    let rows_at = |t: f64, m: usize| -> Vec<Vec<f64>> {
+        s.coarsen(&s.at_torque(t), n)
+            .into_iter()
+            .map(|w| {
+                (0..m)
+                    .map(|i| crate::table::periodic_lerp(&w, i as f64 / m as f64))
+                    .collect()
+            })
+            .collect()
+    };
+    let times =
+        |k: &[f64], w: &[f64]| -> Vec<f64> { k.iter().zip(w).map(|(a, b)| a * b).collect() };
+    match pairs {
+        KLaw::Const(k) => rows_at(torque, s.positions)
+            .into_iter()
+            .map(|w| KLaw::Row(w.iter().map(|v| k * v).collect()))
+            .collect(),
+        KLaw::Row(r) => rows_at(torque, r.len())
+            .into_iter()
+            .map(|w| KLaw::Row(times(r, &w)))
+            .collect(),
+        KLaw::Table(t) => {
+            let mut values = vec![Vec::with_capacity(t.values.len()); n];
+            for (r, &tq) in t.torques.iter().enumerate() {
+                for (v, w) in values.iter_mut().zip(rows_at(tq, t.n)) {
+                    v.extend(times(t.row(r), &w));
+                }
+            }
+            values
+                .into_iter()
+                .map(|v| {
+                    KLaw::Table(PhaseTable {
+                        torques: t.torques.clone(),
+                        n: t.n,
+                        values: v,
+                    })
+                })
+                .collect()
+        }
+        // The FDF is refused with slices > 1 (`super::fdf::check_slices`).
+        KLaw::Fdf(_) => vec![pairs.clone(); n],
+    }
+}
+
 /// The slice springs of mesh `m` (prepared as `whole`, System mesh index `parent`) for `faces`;
-/// `torque` is the mesh's pinion torque at t = 0 (N·m), for the slices' mean stiffness. With a
-/// hub twist (`m.hub_compliance` > 0) and more than one slice the slices carry the tooth pairs'
-/// law [`pair_stiffness`] and the first slice the twist, in series with all of them.
+/// `torque` is the mesh's pinion torque at t = 0 (N·m), for the slices' mean stiffness; `share`
+/// the LTCA's split of the stiffness across the face ([`slice_laws`]). With a hub twist
+/// (`m.hub_compliance` > 0) and more than one slice the slices carry the tooth pairs' law
+/// [`pair_stiffness`] and the first slice the twist, in series with all of them.
 pub(crate) fn expand(
     m: &MeshCoupling,
     parent: usize,
     whole: MeshPrep,
     faces: &FaceSlices,
     torque: f64,
+    share: Option<&crate::stiffness::FaceShare>,
 ) -> Result<Vec<MeshPrep>, DynamicsError> {
     let n = faces.count;
     if n == 1 {
@@ -195,7 +277,7 @@ pub(crate) fn expand(
         return Ok(vec![one]);
     }
     let h = tilt_vector(m);
-    let share = 1.0 / n as f64;
+    let share_c = 1.0 / n as f64;
     let c_hub = m.hub_compliance.max(0.0);
     let (_, k_max) = whole.k.range();
     if c_hub * k_max >= 1.0 {
@@ -209,10 +291,11 @@ pub(crate) fn expand(
         });
     }
     let pairs = mapped_law(&whole.k, |v| pair_stiffness(v, c_hub));
-    let k_mean = pairs.mean_at(torque) * share;
-    let k = mapped_law(&pairs, |v| v * share);
-    Ok((0..n)
-        .map(|j| {
+    let laws = slice_laws(&pairs, n, share, torque);
+    Ok(laws
+        .into_iter()
+        .enumerate()
+        .map(|(j, k)| {
             let zeta = faces.offset(j, m.face_width);
             let g = whole
                 .g
@@ -224,10 +307,10 @@ pub(crate) fn expand(
                 .collect();
             MeshPrep {
                 name: format!("{} slice {}", whole.name, j + 1),
-                k: k.clone(),
+                k_mean: k.mean_at(torque),
+                k,
                 b: whole.b + faces.crowning_gap(j),
-                c: whole.c * share,
-                k_mean,
+                c: whole.c * share_c,
                 g,
                 gap: faces.linear_gap(j),
                 zeta,

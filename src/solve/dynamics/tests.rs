@@ -91,6 +91,7 @@ fn sherman_morrison_step_equals_direct_dense_solve() {
             slices: None,
             fdf: None,
             friction: None,
+            face: None,
         }],
         steps_per_mesh: Some(1.0),
         probes: all_dofs(&sys),

@@ -326,6 +326,7 @@ fn woodbury_step_with_branch_change_equals_direct_dense_solve() {
             slices: None,
             fdf: None,
             friction: None,
+            face: None,
         })
         .collect();
     let mut probes = all_dofs(&sys0);

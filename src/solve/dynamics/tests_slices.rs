@@ -491,6 +491,7 @@ fn expand_puts_the_slices_symmetrically_about_the_face_centre() {
         whole.meshes[0].clone(),
         &FaceSlices::new(4),
         100.0,
+        None,
     )
     .unwrap();
     assert_eq!(again.len(), 4);
