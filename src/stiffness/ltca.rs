@@ -554,7 +554,9 @@ pub fn ste_table(
     let rb = pair.pinion.base_radius;
     let n = model.positions;
     let ns = model.slices;
-    let rows: Vec<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> = torques
+    // Per torque: STE, k, load share, tangent share.
+    type Row = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+    let rows: Vec<Row> = torques
         .par_iter()
         .map(|&t| {
             let f = t / rb;

@@ -55,13 +55,15 @@ fn normal_factor(sys: &System) -> f64 {
 fn the_slice_stiffnesses_sum_to_the_pairs_k_at_every_phase() {
     // Slice j takes k(φ)·w_j(φ) at the law's phases (THEORY.md §D.6); linear interpolation
     // commutes with the sum and Σ_j w_j = 1, so Σ_j k_j(φ) = k_p(φ) (the tooth pairs' normal
-    // stiffness, the hub twist being in series) at every phase, nodes or not: roundoff of a sum
-    // of ≤ 50 terms, 1e-12. n = 7 does not divide the LTCA's 50 slices (straddled slices).
+    // stiffness, the hub twist being in series, taken at the law's nodes and interpolated like
+    // it) at every phase, nodes or not: roundoff of a sum of ≤ 50 terms, 1e-12. (k_p of the
+    // interpolated k differs by the curvature of k ↦ k/(1 − c k) between nodes: 1.5e-5 at most
+    // here.) n = 7 does not divide the LTCA's 50 slices (straddled slices).
     let sys = paper_system();
     let c = sys.meshes[0].hub_compliance;
     let conv = normal_factor(&sys);
     let r = paper_ste(64, 50);
-    let whole = crate::table::PhaseTable::new(vec![100.0], 64, r.k.clone()).unwrap();
+    let pairs: Vec<f64> = r.k.iter().map(|k| pair_stiffness(conv * k, c)).collect();
     for n in [2usize, 7, 10, 50] {
         let prep = setup::prepare(&sys, &law_of(&r, n)).unwrap();
         assert_eq!(prep.meshes.len(), n);
@@ -69,7 +71,7 @@ fn the_slice_stiffnesses_sum_to_the_pairs_k_at_every_phase() {
         for i in 0..997 {
             let phi = i as f64 / 997.0;
             let sum: f64 = prep.meshes.iter().map(|p| p.k.eval(phi, 100.0)).sum();
-            let kp = pair_stiffness(conv * whole.eval(phi, 100.0), c);
+            let kp = crate::table::periodic_lerp(&pairs, phi);
             worst = worst.max((sum / kp - 1.0).abs());
         }
         assert!(worst < 1e-12, "n {n}: Σ k_j vs k_p: {worst:.2e}");
@@ -336,4 +338,44 @@ fn one_slice_leaves_the_modes_unchanged_and_slices_stiffen_the_tilt_modes() {
         base.iter().zip(&f10).any(|(a, b)| b > &(a * 1.001)),
         "the tilt moves a mode"
     );
+}
+
+#[test]
+#[ignore = "open (issue 12): with the LTCA share and the hub twist in series the energy balance misses by 7.8e-3 (6e-14 without the twist, 2.9e-5 with k/n and the twist)"]
+fn a_sliced_run_with_the_ltca_share_balances_its_energy() {
+    // The paper gearbox (reduced < 20 kHz, 1500 rpm, 0.2 s, 10 slices, no friction). With k/n
+    // per slice the energy audit closes to 2.9e-5 (the hub twist's root-search tolerance,
+    // §D.6); each slice at k(φ)·w_j(φ) must close as well: the audit is exact for any k(t).
+    // The hub twist is switched off in a second run to locate a miss (printed). Measured:
+    // 5.98e-14 without the twist, 7.84e-3 with it: the twist's per-step solve or its ledger
+    // entry (`slices::TwistSolve`, `audit`) is inexact when the slices' stiffnesses differ
+    // from one another; open.
+    let (sys, k) = super::bench::paper_system_10mm().as_ref().unwrap();
+    let r = ste(
+        &paper_pair(0.0).unwrap(),
+        &SteOptions {
+            torque: 100.0,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let sweep = crate::sweep::SpeedProfile::Constant {
+        speed: 1500.0 * crate::units::RPM,
+        duration: 0.2,
+    };
+    let mut rigid_hub = sys.clone();
+    rigid_hub.meshes[0].hub_compliance = 0.0;
+    let mut worst = 0.0f64;
+    for (what, s) in [("hub twist in series", sys), ("no hub twist", &rigid_hub)] {
+        let mut p = super::bench::paper_params(s, k, Reduction::Cutoff(20_000.0));
+        p.meshes[0].slices = Some(FaceSlices::new(10));
+        p.meshes[0].face = Some(r.face_share_row(FaceBasis::Load));
+        let run = simulate(s, &sweep, &p, &crate::control::Control::none()).unwrap();
+        eprintln!(
+            "10 slices with the LTCA share, {what}: energy error {:.2e}, peak force {:.1} N",
+            run.run.energy.energy_error, run.meshes[0].max_force
+        );
+        worst = worst.max(run.run.energy.energy_error);
+    }
+    assert!(worst < 1e-4, "{worst}");
 }
