@@ -141,7 +141,7 @@ pub struct MeshCoupling {
     pub hub_compliance: f64,
     /// The mesh cut into slices across the face for modes and Campbell diagrams (THEORY.md
     /// §D.6): its tilt and coupling stiffness in the stiffness matrix; `None`: one spring.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub face: Option<MeshFace>,
 }
 
@@ -150,7 +150,8 @@ pub struct MeshCoupling {
 /// h the tilt functional (τ = hᵀq, the growth of the compression across the face, m/m).
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MeshFace {
-    /// Tilt functional h as (global DOF, value) pairs (rad⁻¹·… : m/m per rad of tilt).
+    /// Tilt functional h as (global DOF, value) pairs on the gears' rotations (–): τ = hᵀq in
+    /// m/m per rad.
     pub h: Vec<(usize, f64)>,
     /// Coupling stiffness between the deflection δ = gᵀq and the tilt τ (N; Σ k_j ζ_j).
     pub k_gh: f64,
@@ -159,8 +160,8 @@ pub struct MeshFace {
 }
 
 impl MeshFace {
-    /// Twice the strain energy of the face's tilt and coupling terms, 2 k_gh δ τ + k_hh τ²
-    /// (J·2), for the deflection `delta` (m) and tilt `tau` (m/m).
+    /// Twice the strain energy of the face's tilt and coupling terms, 2 k_gh δ τ + k_hh τ² (J),
+    /// for the deflection `delta` (m) and tilt `tau` (m/m).
     pub fn energy2(&self, delta: f64, tau: f64) -> f64 {
         2.0 * self.k_gh * delta * tau + self.k_hh * tau * tau
     }

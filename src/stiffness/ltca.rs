@@ -127,7 +127,8 @@ pub struct SteResult {
     /// Load per slice (N): `slice_load[i][n * slices + j]` for tooth pair n, slice j at position i.
     pub slice_load: Vec<Vec<f64>>,
     /// Stiffness of each loaded contact (N/m, 0 when unloaded), indexed as `slice_load`: the
-    /// tangent stiffness split across the face (`super::face`).
+    /// tangent stiffness split across the face (`super::face`); not serialized.
+    #[serde(skip)]
     pub slice_tangent: Vec<Vec<f64>>,
     /// Number of tooth pairs n in `slice_load` (–).
     pub pairs: usize,
