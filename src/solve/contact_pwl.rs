@@ -58,6 +58,18 @@ impl RSeg {
         }
     }
 
+    /// The segment with its force, potential and slope scaled by `factor` (1), its ends kept:
+    /// the drive flank of the DTE equation (1 + Λ)·f under tooth friction (THEORY.md §A.11).
+    #[inline(always)]
+    pub(crate) fn scaled(self, factor: f64) -> RSeg {
+        RSeg {
+            fa: self.fa * factor,
+            va: self.va * factor,
+            k: self.k * factor,
+            ..self
+        }
+    }
+
     /// Force of the segment's line at `r` (N).
     #[inline(always)]
     pub(crate) fn force(&self, r: f64) -> f64 {
@@ -102,6 +114,10 @@ pub(crate) struct PwlStep {
     pub par: f64,
     /// True when the step changed segment (f̃ = 2f̄ − fₙ).
     pub cross: bool,
+    /// Segment holding rₙ at the new phase (the start's segment on a same-segment step): the
+    /// caller's physical law evaluates V₊(rₙ) there when the solve ran on a scaled law (tooth
+    /// friction, THEORY.md §A.11).
+    pub sn: i32,
 }
 
 /// Solve r + w·f̃(r) = `big_s` from `p` with the law's segments at the new phase `seg(s)`
@@ -122,6 +138,7 @@ pub(crate) fn step(big_s: f64, w: f64, p: &PwlPrev, seg: impl Fn(i32) -> RSeg) -
             fbar,
             par: v - p.v - fbar * (r - p.r),
             cross: false,
+            sn: p.s,
         };
     }
     cross(big_s, w, p, seg)
@@ -141,6 +158,7 @@ fn cross(big_s: f64, w: f64, p: &PwlPrev, seg: impl Fn(i32) -> RSeg) -> PwlStep 
         j -= 1;
         g = seg(j);
     }
+    let sn = j;
     let vn = g.potential(p.r);
     let fn_ = g.force(p.r);
     let ph = big_s + w * p.f;
@@ -216,6 +234,7 @@ fn cross(big_s: f64, w: f64, p: &PwlPrev, seg: impl Fn(i32) -> RSeg) -> PwlStep 
         fbar,
         par: vn - p.v,
         cross: true,
+        sn,
     }
 }
 

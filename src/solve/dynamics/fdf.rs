@@ -306,6 +306,8 @@ pub(crate) fn solve_many(
             fbar,
             par: vn[i] - v_old,
             cross: true,
+            // The segment holding rₙ at the new phase.
+            sn: locate(mm, s, s.prev.r).0,
         };
         if matches!(mm.k, KLaw::Fdf(_)) {
             finish(mm, s, g.k, a1, &o, pf);

@@ -26,7 +26,13 @@ pub(crate) fn mesh_law(mesh: &Mesh, delta: f64, phase: f64, torque: f64) -> (f64
 /// Static equilibrium δ (m) at phase `phase` under static force `force` (N) and `torque` (N·m).
 pub(crate) fn static_deflection(mesh: &Mesh, phase: f64, torque: f64, force: f64) -> f64 {
     if let Some(fdf) = &mesh.fdf {
-        return fdf.static_deflection(phase, torque, force, mesh.b);
+        // With tooth friction the drive flank carries F/(1 + Λ) (THEORY.md §A.11).
+        let drive = if force > 0.0 {
+            force / (1.0 + mesh.friction_factor(phase))
+        } else {
+            force
+        };
+        return fdf.static_deflection(phase, torque, drive, mesh.b);
     }
     if force > 0.0 {
         // With tooth friction the drive flank carries F/(1 + Λ) (THEORY.md §A.11).

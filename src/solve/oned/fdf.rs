@@ -99,7 +99,8 @@ impl FdfMesh {
         }
     }
 
-    /// Static deflection δ (m) under the static force `force` (N) at `phase`, `torque`.
+    /// Static deflection δ (m) under the static force `force` (N) at `phase`, `torque` (the
+    /// drive flank's force, F/(1 + Λ) with tooth friction: the caller divides).
     pub(crate) fn static_deflection(&self, phase: f64, torque: f64, force: f64, b: f64) -> f64 {
         if force > 0.0 {
             b + self.law.approach_at(phase, force)
@@ -125,10 +126,11 @@ impl FdfMesh {
 
 impl Coef {
     /// One Newmark step with the FDF law to a time with mesh phase `phase`, torque `torque`
-    /// (N·m) and static force `force` (N); `VAR` as in [`Coef::step`].
+    /// (N·m) and static force `force` (N); `VAR` as in [`Coef::step`]; `FRIC` true when the
+    /// model has tooth friction (THEORY.md §A.11, "With the FDF law").
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    pub(crate) fn step_fdf<const VAR: bool>(
+    pub(crate) fn step_fdf<const VAR: bool, const FRIC: bool>(
         &self,
         mesh: &Mesh,
         fdf: &FdfMesh,
@@ -146,28 +148,75 @@ impl Coef {
         }
         let b = mesh.b;
         let c = fdf.law.cell(phase);
+        // Tooth friction (§A.11): the DTE equation carries (1 + Λ(φ))·F(h, φ) on the drive flank,
+        // again a monotone piecewise-linear law of the deflection at the new phase (every drive
+        // segment scaled by 1 + Λ₊, Λ₊ known from the phase): the same exact solve runs on it.
+        // Its start is the equation's force fₙ + Λₙfₙ; `fx` = 1 folds away without friction.
+        let (lam, loss) = if FRIC {
+            mesh.friction_rows(phase)
+        } else {
+            (0.0, 0.0)
+        };
+        let fx = 1.0 + lam;
         let p = PwlPrev {
             r: st.prev.r,
-            f: st.prev.f,
+            f: if FRIC { st.prev.f + st.fl } else { st.prev.f },
             v: st.v_mesh,
             s: st.seg,
         };
-        let o = contact_pwl::step(xt + g, self.w, &p, |s| fdf.seg(s, c, b, phase, torque));
+        let o = contact_pwl::step(xt + g, self.w, &p, |s| {
+            let g = fdf.seg(s, c, b, phase, torque);
+            if FRIC && s > 0 {
+                g.scaled(fx)
+            } else {
+                g
+            }
+        });
         let u = o.r - xt;
         let (x0, v0) = (st.x, st.v);
         st.a = u * self.a0;
         st.x = xt + u;
         st.v = vt + self.half * st.a;
-        // The carried force difference q = f* − f (§E.4): on a segment f* follows the
-        // trapezoidal rule (q₊ = −qₙ); across segments f*₊ = 2f̄ − f*ₙ.
+        // The carried force difference q = f* − f (§E.4), of the equation's forces: on a
+        // segment f* follows the trapezoidal rule (q₊ = −qₙ); across segments f*₊ = 2f̄ − f*ₙ.
         if o.cross {
             st.q = 2.0 * o.fbar - p.f - st.q - o.f;
         } else if st.q != 0.0 {
             st.q = -st.q;
         }
+        // The physical mesh: force f₊, potential V₊(r₊) and parametric work P, and the
+        // friction's work on the DTE −(f̄_eq − f̄)·Δx with f̄ the physical law's average force
+        // (the trapezoidal ½(fₙ + f₊) on a segment, the discrete gradient of V₊ across
+        // segments): f̄·Δr + P = V₊(r₊) − Vₙ(rₙ) as without friction, so the audit closes.
+        let (f1, v1, par) = if FRIC {
+            let (f1, v1) = if o.s > 0 {
+                let gp = fdf.seg(o.s, c, b, phase, torque);
+                (gp.force(o.r), gp.potential(o.r))
+            } else {
+                (o.f, o.v)
+            };
+            let dr = o.r - p.r;
+            let (fbar, par) = if o.cross {
+                let vn = fdf.seg(o.sn, c, b, phase, torque).potential(p.r);
+                let fbar = if dr != 0.0 {
+                    (v1 - vn) / dr
+                } else {
+                    fdf.seg(o.sn, c, b, phase, torque).force(p.r)
+                };
+                (fbar, vn - p.v)
+            } else {
+                let fbar = 0.5 * (st.prev.f + f1);
+                (fbar, v1 - p.v - fbar * dr)
+            };
+            sums.fric -= (o.fbar - fbar) * (st.x - x0);
+            st.fl = o.f - f1;
+            (f1, v1, par)
+        } else {
+            (o.f, o.v, o.par)
+        };
         // Twice the parametric work (halved in [`Coef::audit`]), the load's work by parts and
         // the damping loss, as in the three-branch step.
-        sums.par2 += 2.0 * o.par;
+        sums.par2 += 2.0 * par;
         if VAR && force != st.force {
             sums.w_in -= 0.5 * (x0 + st.x) * (force - st.force);
             st.force = force;
@@ -179,17 +228,17 @@ impl Coef {
         let contact = o.s.signum() as i8;
         st.prev = Prev {
             r: o.r,
-            f: o.f,
+            f: f1,
             s: contact,
         };
         st.seg = o.s;
-        st.v_mesh = o.v;
+        st.v_mesh = v1;
         Out {
             delta: o.r,
-            elastic: o.f,
-            total: o.f + self.c * st.v,
+            elastic: f1,
+            total: f1 + self.c * st.v,
             contact,
-            loss: 0.0,
+            loss,
         }
     }
 }

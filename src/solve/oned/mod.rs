@@ -177,9 +177,6 @@ pub enum OnedError {
     /// The tooth friction is invalid.
     #[error("1D model: {0}")]
     Friction(#[from] FrictionError),
-    /// Tooth friction with the force–deflection law (not combined yet).
-    #[error("1D model: `friction` is not available with law \"fdf\" yet; use law \"secant\" or \"tangent\" with friction, or the FDF without it")]
-    FrictionWithFdf,
     /// A force–deflection law that cannot be built or used.
     #[error("1D model: {0}")]
     Fdf(#[from] FdfError),
@@ -413,9 +410,6 @@ impl OnedModel {
         }
         if let Some(f) = &self.friction {
             f.validate()?;
-            if matches!(self.law, MeshLaw::Fdf(_)) {
-                return Err(OnedError::FrictionWithFdf);
-            }
         }
         Ok(())
     }

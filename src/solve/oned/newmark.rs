@@ -516,17 +516,25 @@ pub fn simulate(
     // Monomorphic loops: with and without an STE displacement excitation.
     // and with a constant or a changing static force (the constant one equal to the state's).
     let var = prep.mesh.const_torque.map(|tq| tq * (1.0 / prep.mesh.r_b1)) != Some(prep.st0.force);
-    // The FDF law (§A.9; never with friction, refused by the model) and tooth friction (§A.11)
-    // are switches of their own, so a model with neither runs the loop unchanged.
+    // The FDF law (§A.9) and tooth friction (§A.11) are switches of their own, so a model with
+    // neither runs the loop unchanged; the FDF takes no STE excitation (refused by the model).
     let tally = match (
         prep.mesh.has_excitation(),
         var,
         prep.mesh.fdf.is_some(),
         prep.mesh.fric.is_some(),
     ) {
-        (_, true, true, _) => laws::<false, true, true, false>(&prep, &mut rec, &mut env, control),
-        (_, false, true, _) => {
+        (_, true, true, false) => {
+            laws::<false, true, true, false>(&prep, &mut rec, &mut env, control)
+        }
+        (_, false, true, false) => {
             laws::<false, false, true, false>(&prep, &mut rec, &mut env, control)
+        }
+        (_, true, true, true) => {
+            laws::<false, true, true, true>(&prep, &mut rec, &mut env, control)
+        }
+        (_, false, true, true) => {
+            laws::<false, false, true, true>(&prep, &mut rec, &mut env, control)
         }
         (true, true, _, false) => {
             laws::<true, true, false, false>(&prep, &mut rec, &mut env, control)
@@ -1015,7 +1023,8 @@ where
             };
             let o = match (FDF, &mesh.fdf) {
                 (true, Some(fdf)) => {
-                    let o = coef.step_fdf::<VAR>(mesh, fdf, &mut st, &mut sums, phase, tq, force);
+                    let o =
+                        coef.step_fdf::<VAR, FRIC>(mesh, fdf, &mut st, &mut sums, phase, tq, force);
                     if st.seg.abs() == fdf.top {
                         acc.beyond += 1;
                         acc.f_elastic_max = acc.f_elastic_max.max(o.elastic.abs());

@@ -193,8 +193,11 @@ pub fn steady(
             }
             let phase = k as f64 / spm as f64;
             let o = match &mesh.fdf {
+                Some(fdf) if mesh.fric.is_some() => {
+                    coef.step_fdf::<true, true>(&mesh, fdf, &mut st, &mut sums, phase, tq, force)
+                }
                 Some(fdf) => {
-                    coef.step_fdf::<true>(&mesh, fdf, &mut st, &mut sums, phase, tq, force)
+                    coef.step_fdf::<true, false>(&mesh, fdf, &mut st, &mut sums, phase, tq, force)
                 }
                 None if mesh.fric.is_some() => {
                     coef.step::<true, true, true>(&mesh, &mut st, &mut sums, phase, rate, tq, force)

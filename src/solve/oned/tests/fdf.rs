@@ -335,3 +335,170 @@ fn fdf_models_refuse_what_they_cannot_do_and_warn_beyond_the_table() {
     let kt = row.iter().sum::<f64>() / row.len() as f64;
     assert!((m.mean_stiffness() - kt).abs() < 1e-12 * kt);
 }
+
+/// The spur pair of the friction tests (z 20/40, m 3 mm, b 20 mm) with the FDF law of its LTCA
+/// STE table at 25–200 N·m under a 20 µm mesh misalignment (a load-dependent law: the contact
+/// spreads across the face with load), 100 N·m, ζ = `zeta`, inertias `i1`, `i2` (kg·m²) and
+/// tooth friction μ = `mu` (none for `None`).
+fn spur_fdf(mu: Option<f64>, zeta: f64, i1: f64, i2: f64) -> (crate::geometry::Pair, OnedModel) {
+    let pair = super::friction::spur_pair();
+    let opts = SteOptions {
+        misalignment: 20e-6,
+        ..Default::default()
+    };
+    let table = crate::stiffness::ste_table(&pair, &[25.0, 50.0, 100.0, 200.0], &opts).unwrap();
+    let law = ForceDeflection::new(&table.ste, pair.pinion.base_radius).unwrap();
+    let m = OnedModel {
+        inertia1: i1,
+        inertia2: i2,
+        base_radius1: pair.pinion.base_radius,
+        base_radius2: pair.wheel.base_radius,
+        teeth1: pair.pinion.teeth,
+        stiffness: MeshStiffness::Constant(3e8),
+        back_stiffness: None,
+        excitation: Excitation::Parametric,
+        ste: None,
+        damping: Damping::Ratio(zeta),
+        backlash: 0.0,
+        torque: TorqueProfile::Constant(100.0),
+        law: MeshLaw::Fdf(law),
+        friction: mu.map(|mu| crate::solve::friction::ToothFriction::of_pair(&pair, mu)),
+    };
+    (pair, m)
+}
+
+#[test]
+fn fdf_with_friction_loses_iso_s_mu_h_v_p_and_closes_its_audit() {
+    // ISO/TR 14179-2: P_V = μ·H_V·P under the nominal normal force shared equally in double
+    // contact (the model's share, THEORY.md §A.11). The FDF changes how the normal force
+    // follows the deflection, not the force the mesh carries on average, so the steady run's
+    // mean loss is μ·H_V·P up to the friction's own change of the normal force
+    // (N = F/(1 + Λ), first order in μ: ≈ −0.4 % at μ = 0.05 in the linear test) and the
+    // correlation of the dynamic force with L(φ) (1500 rpm: the mesh frequency is ~0.1 of the
+    // contact mode, ζ = 0.05): 2 % is the issue's bound. The audit closes to roundoff with the
+    // friction's work booked (1e-9, issue 13's bound; the linear friction run measures ~1e-12).
+    let (pair, m) = spur_fdf(Some(0.05), 0.05, 0.0, 0.0);
+    let (i1, i2) = (pair.pinion.polar_inertia(), pair.wheel.polar_inertia());
+    let m = OnedModel {
+        inertia1: i1,
+        inertia2: i2,
+        ..m
+    };
+    let hv = crate::solve::friction::ContactPath::of_pair(&pair).iso_loss_factor();
+    let w = 1500.0 * RPM;
+    let r = run(&m, &super::run_for(&m, w, 400.0), None, Record::none());
+    let p = 100.0 * w;
+    let dev = r.mesh_power_loss / (0.05 * hv * p) - 1.0;
+    println!(
+        "FDF + friction: loss {:.3} W vs μH_VP {:.3} W ({:+.3} %), dynamic factor {:.4}, energy error {:.2e}, friction work {:.3e} J",
+        r.mesh_power_loss,
+        0.05 * hv * p,
+        100.0 * dev,
+        r.dynamic_factor,
+        r.run.energy.energy_error,
+        r.run.energy.friction_work
+    );
+    assert!(r.run.warnings.is_empty(), "{:?}", r.run.warnings);
+    assert!(dev.abs() < 0.02, "{dev}");
+    assert!(r.run.energy.energy_error < 1e-9, "{:?}", r.run.energy);
+    assert!(r.run.energy.friction_work != 0.0);
+}
+
+#[test]
+fn fdf_friction_at_mu_zero_is_the_fdf_run() {
+    // μ = 0 through the friction path: the factor 1 + Λ is exactly 1, so the solve takes the
+    // same arithmetic and the forces and deflections are the frictionless FDF run's bit for
+    // bit, through impacts and rows passed (the rattle of `energy_balances_through_backlash_
+    // impacts`). Only the physical potential of a crossing step is re-evaluated from the
+    // segment rather than the chord (equal to roundoff), so the energy terms agree to 1e-12 of
+    // the swing and the friction's work is roundoff (1e-12 of the swing).
+    let pair = paper_pair(50e-6).unwrap();
+    let mut m = paper_oned_fdf(&pair, 100.0, &[10.0, 25.0, 50.0, 100.0, 200.0], 0.0).unwrap();
+    m.damping = Damping::Constant(0.0);
+    m.torque = TorqueProfile::Ramp {
+        from: 100.0,
+        to: 10.0,
+        duration: 0.0,
+    };
+    let sp = SpeedProfile::Constant {
+        speed: 3000.0 * RPM,
+        duration: 0.1,
+    };
+    let a = run(&m, &sp, None, Record::forces_and_dte());
+    m.friction = Some(crate::solve::friction::ToothFriction::of_pair(&pair, 0.0));
+    let b = run(&m, &sp, None, Record::forces_and_dte());
+    assert!(a.contact_loss_share > 0.3, "{}", a.contact_loss_share);
+    assert_eq!(a.mesh_force, b.mesh_force);
+    assert_eq!(a.dte, b.dte);
+    assert_eq!(b.mesh_power_loss, 0.0);
+    let (ea, eb) = (&a.run.energy, &b.run.energy);
+    assert!(
+        (ea.elastic - eb.elastic).abs() < 1e-12 * ea.swing
+            && (ea.excitation_work - eb.excitation_work).abs() < 1e-12 * ea.swing
+            && eb.friction_work.abs() < 1e-12 * ea.swing,
+        "{ea:?} vs {eb:?}"
+    );
+    assert!(eb.energy_error < 1e-6, "{eb:?}");
+}
+
+#[test]
+fn fdf_friction_through_impacts_keeps_the_audit_closed() {
+    // The rattle with μ = 0.08: impacts, separations and rows passed, each crossing step
+    // splitting the equation's discrete gradient into the physical law's and the friction's
+    // part: the balance closes to roundoff (issue 13's bound 1e-6 of the swing, as without
+    // friction).
+    let pair = paper_pair(50e-6).unwrap();
+    let mut m = paper_oned_fdf(&pair, 100.0, &[10.0, 25.0, 50.0, 100.0, 200.0], 0.0).unwrap();
+    m.damping = Damping::Constant(0.0);
+    m.torque = TorqueProfile::Ramp {
+        from: 100.0,
+        to: 10.0,
+        duration: 0.0,
+    };
+    m.friction = Some(crate::solve::friction::ToothFriction::of_pair(&pair, 0.08));
+    let sp = SpeedProfile::Constant {
+        speed: 3000.0 * RPM,
+        duration: 0.5,
+    };
+    let r = run(&m, &sp, None, Record::none());
+    println!(
+        "FDF rattle with friction: free {:.3}, energy error {:.2e}, friction work {:.3e} J, loss {:.2} W",
+        r.contact_loss_share, r.run.energy.energy_error, r.run.energy.friction_work, r.mesh_power_loss
+    );
+    assert!(r.contact_loss_share > 0.3, "{}", r.contact_loss_share);
+    assert!(r.run.energy.energy_error < 1e-6, "{:?}", r.run.energy);
+    assert!(r.run.energy.friction_work != 0.0 && r.mesh_power_loss > 0.0);
+}
+
+#[test]
+fn fdf_single_pair_carries_the_pinion_s_friction_torque_balance() {
+    // A heavy wheel (I2 = 1e4·I1): the DTE equation is the pinion's balance
+    // T1 = N·(r_b1 + σμℓ1) (§A.11), whatever the law that relates N to the deflection; in single
+    // contact the quasi-static normal force is N = T1/(r_b1 + σμℓ1). At 20 rpm (1e-3 of the
+    // contact mode) with ζ = 0.7 the dynamic part is below 1e-5 of N, the light pinion's share
+    // 1e-4: tolerance 2e-4, as the linear law's test.
+    let (pair, m) = spur_fdf(Some(0.1), 0.7, 1e-3, 10.0);
+    let path = crate::solve::friction::ContactPath::of_pair(&pair);
+    let r = run(
+        &m,
+        &super::run_for(&m, 20.0 * RPM, 3.0),
+        None,
+        Record::all(),
+    );
+    let eps = path.contact_ratio();
+    let mut checked = 0;
+    for (i, (&ph, &n)) in r.phase.iter().zip(&r.elastic_force).enumerate() {
+        if i < r.phase.len() / 3 || ph < eps - 1.0 + 0.02 || ph > 0.98 {
+            continue;
+        }
+        let l1 = path.start + ph * path.base_pitch;
+        let x = l1 - path.pitch_point;
+        if x.abs() < 0.05 * path.base_pitch {
+            continue; // inside the smoothed band σ is not ±1
+        }
+        let expect = 100.0 / (pair.pinion.base_radius + x.signum() * 0.1 * l1);
+        assert!((n / expect - 1.0).abs() < 2e-4, "φ {ph}: N {n} vs {expect}");
+        checked += 1;
+    }
+    assert!(checked > 100, "{checked}");
+}

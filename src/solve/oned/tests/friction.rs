@@ -11,7 +11,7 @@ use crate::sweep::TorqueProfile;
 use crate::units::RPM;
 
 /// A spur pair z1 = 20, z2 = 40, m = 3 mm, b = 20 mm, α = 20° (ε_α ≈ 1.64).
-fn spur_pair() -> Pair {
+pub(super) fn spur_pair() -> Pair {
     let spec = |teeth| GearSpec {
         teeth,
         normal_module: 3e-3,
