@@ -404,3 +404,111 @@ fn a_stiff_3d_fdf_runup_equals_the_1d_fdf_runup() {
     assert!(cmp.difference.abs() < 1e-3, "{cmp:?}");
     assert!((w1 - w3).abs() < 0.01 * w1, "{cmp:?}");
 }
+
+#[test]
+fn two_inertia_mesh_mode_is_the_closed_form_at_the_tangent_and_at_the_secant() {
+    // The paper's helical pair on shafts and bearings 1e6× stiffer than the fixture's, no
+    // brake, a load inertia on the wheel shaft (the 1D model's two free inertias, `tests_oned`):
+    // torsionally a two-inertia system whose only soft spring is the mesh. Its mesh mode is
+    // f = √(k_t/m_e)/2π with m_e = I1·I2/(I1·r_b2² + I2·r_b1²) (I the shafts' rigid polar
+    // inertias, disks and load included) and k_t the transverse mesh stiffness, the System's
+    // normal spring times cos² β_b (§A.6). The STE table is the LTCA's of the paper pair at
+    // 50/100/200 N·m with the case-2 misalignment 17.93 µm held (a load-dependent law: tangent
+    // ≈ 1.4 × secant at 100 N·m, FDF-3). At the tangent law (`at_tangent_stiffness`, the FDF's
+    // mean tangent at 100 N·m) and at the secant (connect stiffness = the mean of eq. 4 at the
+    // 100 N·m row, over cos² β_b) the engine's lowest elastic mode and its Campbell branch
+    // (gyroscopic, 0–15000 rpm) must be the closed form within 1e-4. Why 1e-4: the shafts'
+    // torsion and bending and the bearings are in series with the mesh at ≥ 1e4 × its
+    // stiffness (the fixture's shaft torsion at the gears is ~1e7 N/m along the line of action,
+    // 1e13 here, against 2e8: a shift ½·k_mesh/k_series ≈ 1e-5), the eigensolver converges to
+    // 1e-8, and the gyroscopic coupling of the torsion mode to bending modes ~1e3 × higher is of
+    // order (Ω/ω_bending)²; the tangent and secant modes differ by ~20 %, so the test tells them
+    // apart by three orders of magnitude. The 1D model's natural frequency (law "fdf": the mean
+    // tangent; law "secant": the mean secant) is the same closed form on the same inertias.
+    use crate::solve::campbell::{campbell, CampbellParams};
+    use crate::solve::modal::{modes, ModalParams};
+    use crate::solve::oned::{MeshLaw as OnedLaw, MeshStiffness, OnedModel};
+    let (mut spec, r1, r2) = super::tests_oned::stiff_helical_spec(1e6);
+    let pair = crate::examples::paper_pair(0.0).unwrap();
+    let opts = crate::stiffness::SteOptions {
+        misalignment: 17.93e-6,
+        ..Default::default()
+    };
+    let table = crate::stiffness::ste_table(&pair, &[50.0, 100.0, 200.0], &opts).unwrap();
+    let rb = pair.pinion.base_radius;
+    let law = ForceDeflection::new(&table.ste, rb).unwrap();
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let k_tan = mean(&law.tangent_row(100.0).unwrap());
+    let row = table.ste.row(1);
+    let k_sec = mean(&row.iter().map(|d| 100.0 / (rb * d)).collect::<Vec<_>>());
+    assert!(k_tan > 1.2 * k_sec, "{k_tan} vs {k_sec}");
+    // The secant model: the connect stiffness is the secant along the normal.
+    let sys0 = super::tests::sys_of(&spec);
+    let cos2 = 1.0 - sys0.meshes[0].geometry.normal[2].powi(2);
+    spec.meshes[0].mesh_stiffness = k_sec / cos2;
+    let sys_sec = super::tests::sys_of(&spec);
+    let (sys_tan, _) = at_tangent_stiffness(&sys_sec, &[(0, k_tan)]);
+    let (i1, i2) = (
+        super::tests_oned::shaft_inertia(&sys_sec, 0),
+        super::tests_oned::shaft_inertia(&sys_sec, 1),
+    );
+    let m_e = i1 * i2 / (i1 * r2 * r2 + i2 * r1 * r1);
+    let closed = |k: f64| (k / m_e).sqrt() / (2.0 * PI);
+    let oned = |l: OnedLaw, k: f64| OnedModel {
+        inertia1: i1,
+        inertia2: i2,
+        base_radius1: r1,
+        base_radius2: r2,
+        teeth1: 28,
+        stiffness: MeshStiffness::Constant(k),
+        back_stiffness: None,
+        excitation: crate::solve::oned::Excitation::Parametric,
+        ste: None,
+        damping: crate::solve::oned::Damping::Ratio(0.05),
+        backlash: 0.0,
+        torque: TorqueProfile::Constant(100.0),
+        law: l,
+        friction: None,
+    };
+    for (name, sys, k, one) in [
+        (
+            "tangent",
+            &sys_tan,
+            k_tan,
+            oned(OnedLaw::Fdf(law.clone()), 1.0),
+        ),
+        ("secant", &sys_sec, k_sec, oned(OnedLaw::Secant, k_sec)),
+    ] {
+        let modal = modes(sys, &ModalParams::lowest(4)).unwrap();
+        let mesh_mode = modal.modes.iter().find(|m| !m.rigid).unwrap();
+        let cp = CampbellParams {
+            reference_shaft: 0,
+            speed_min: 0.0,
+            speed_max: 15000.0 * RPM,
+            points: 4,
+            mesh_harmonics: 1,
+            shaft_harmonics: 1,
+            gyroscopic: true,
+        };
+        let cb = campbell(sys, &modal, &cp).unwrap();
+        let f_ref = closed(k);
+        let worst_campbell = cb.frequencies[0]
+            .iter()
+            .map(|f| (f / f_ref - 1.0).abs())
+            .fold(0.0f64, f64::max);
+        println!(
+            "{name}: k_t {k:.5e} N/m, closed form {f_ref:.3} Hz, mode {:.3} Hz ({:+.2e}, {}), Campbell worst {worst_campbell:.2e}, 1D {:.3} Hz",
+            mesh_mode.frequency,
+            mesh_mode.frequency / f_ref - 1.0,
+            mesh_mode.label,
+            one.natural_frequency()
+        );
+        assert!(mesh_mode.label.contains("mesh"), "{}", mesh_mode.label);
+        assert!((mesh_mode.frequency / f_ref - 1.0).abs() < 1e-4, "{name}");
+        assert!(worst_campbell < 1e-4, "{name}: {worst_campbell}");
+        assert!(
+            (one.natural_frequency() / f_ref - 1.0).abs() < 1e-12,
+            "{name}"
+        );
+    }
+}

@@ -22,15 +22,89 @@ pub(crate) struct FdfMesh {
     pub back: Option<Law>,
     /// Index of the extrapolated segment above the last row (N + 1).
     pub top: i32,
+    /// The drive segments packed for the same-segment step: for segment j = 1..=N+1 at phase
+    /// sample k, `drive[(j − 1)·n + k]` = [h_a, h_b, V_a] (m, m, J): its lower knot's approach,
+    /// its upper knot's (for the extrapolated segment N+1 the point 2h_N − h_{N−1}, one
+    /// segment-N width above h_N) and the potential at h_a. Knot values are linear in the
+    /// STE, so their phase interpolation is the law's (THEORY.md §A.9).
+    drive: Vec<[f64; 3]>,
+    /// Per drive segment j: [F_a, F_b − F_a] (N), its lower knot's force and its force rise.
+    rise: Vec<[f64; 2]>,
+}
+
+/// A drive segment at one phase, as the same-segment step reads it: approach h_a (m) and width
+/// Δh (m) of the segment, potential V_a (J) and force F_a (N) at h_a, force rise ΔF (N); the
+/// slope is ΔF/Δh, never formed on that path.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Drive {
+    pub h0: f64,
+    pub dh: f64,
+    pub v0: f64,
+    pub f0: f64,
+    pub df: f64,
 }
 
 impl FdfMesh {
     /// The law of `law` with the linear back flank `back` when given.
     pub(crate) fn new(law: &ForceDeflection, back: Option<Law>) -> FdfMesh {
+        let (rows, n) = (law.rows(), law.n);
+        let knot = |i: usize, k: usize| {
+            if i == 0 {
+                (0.0, 0.0, 0.0)
+            } else {
+                let o = (i - 1) * n + k;
+                (law.approach[o], law.potential[o], law.forces[i - 1])
+            }
+        };
+        let mut drive = Vec::with_capacity((rows + 1) * n);
+        let mut rise = Vec::with_capacity(rows + 1);
+        for j in 1..=rows + 1 {
+            let (a, b) = if j > rows {
+                (rows, rows + 1)
+            } else {
+                (j - 1, j)
+            };
+            for k in 0..n {
+                let (ha, va, _) = knot(a, k);
+                let hb = if j > rows {
+                    2.0 * ha - knot(rows - 1, k).0
+                } else {
+                    knot(b, k).0
+                };
+                drive.push([ha, hb, va]);
+            }
+            let fa = knot(a, 0).2;
+            let df = if j > rows {
+                fa - knot(rows - 1, 0).2
+            } else {
+                knot(b, 0).2 - fa
+            };
+            rise.push([fa, df]);
+        }
         FdfMesh {
-            top: law.rows() as i32 + 1,
+            top: rows as i32 + 1,
             law: law.clone(),
             back,
+            drive,
+            rise,
+        }
+    }
+
+    /// Drive segment `s` ≥ 1 at phase cell `c` from [`ForceDeflection::cell`].
+    #[inline(always)]
+    pub(crate) fn drive(&self, s: i32, c: (usize, usize, f64)) -> Drive {
+        let j = s as usize - 1;
+        let row = &self.drive[j * self.law.n..(j + 1) * self.law.n];
+        let (a, b) = (row[c.0], row[c.1]);
+        let h0 = a[0] + c.2 * (b[0] - a[0]);
+        let h1 = a[1] + c.2 * (b[1] - a[1]);
+        let [f0, df] = self.rise[j];
+        Drive {
+            h0,
+            dh: h1 - h0,
+            v0: a[2] + c.2 * (b[2] - a[2]),
+            f0,
+            df,
         }
     }
 
@@ -164,14 +238,72 @@ impl Coef {
             v: st.v_mesh,
             s: st.seg,
         };
-        let o = contact_pwl::step(xt + g, self.w, &p, |s| {
-            let g = fdf.seg(s, c, b, phase, torque);
-            if FRIC && s > 0 {
-                g.scaled(fx)
+        let big_s = xt + g;
+        // The same-segment step on a drive segment, in its fraction q = (r − r_a)/Δh (§A.9): the
+        // trapezoidal root z = (S − r_a − w·F_a)/(1 + wk) with k = ΔF/Δh is q·Δh,
+        // q = (S − r_a − w·F_a)/(Δh + w·ΔF), and it stays on the segment when 0 ≤ q ≤ 1 (q ≥ 0
+        // above the last row): one division and no slope; the same root, force and potential as
+        // `contact_pwl::step` (to roundoff). Otherwise (segment changes, the dead zone, the back
+        // flank) the general solve.
+        let fast = if st.seg > 0 {
+            let d = fdf.drive(st.seg, c);
+            let (fa, va, df) = if FRIC {
+                (d.f0 * fx, d.v0 * fx, d.df * fx)
             } else {
-                g
+                (d.f0, d.v0, d.df)
+            };
+            let ra = b + d.h0;
+            let q = (big_s - ra - self.w * fa) / (d.dh + self.w * df);
+            if q >= 0.0 && (q <= 1.0 || st.seg == fdf.top) {
+                let z = q * d.dh;
+                let r = ra + z;
+                let f = fa + q * df;
+                let v = va + (fa + 0.5 * q * df) * z;
+                let fbar = 0.5 * (p.f + f);
+                let o = contact_pwl::PwlStep {
+                    r,
+                    f,
+                    v,
+                    s: st.seg,
+                    fbar,
+                    par: v - p.v - fbar * (r - p.r),
+                    cross: false,
+                    sn: st.seg,
+                };
+                // The physical law's force and potential (the equation's without friction).
+                let phys = if FRIC {
+                    let f1 = d.f0 + q * d.df;
+                    (f1, d.v0 + (d.f0 + 0.5 * q * d.df) * z)
+                } else {
+                    (f, v)
+                };
+                Some((o, phys))
+            } else {
+                None
             }
-        });
+        } else {
+            None
+        };
+        let (o, phys) = match fast {
+            Some(x) => x,
+            None => {
+                let o = contact_pwl::step(big_s, self.w, &p, |s| {
+                    let g = fdf.seg(s, c, b, phase, torque);
+                    if FRIC && s > 0 {
+                        g.scaled(fx)
+                    } else {
+                        g
+                    }
+                });
+                let phys = if FRIC && o.s > 0 {
+                    let gp = fdf.seg(o.s, c, b, phase, torque);
+                    (gp.force(o.r), gp.potential(o.r))
+                } else {
+                    (o.f, o.v)
+                };
+                (o, phys)
+            }
+        };
         let u = o.r - xt;
         let (x0, v0) = (st.x, st.v);
         st.a = u * self.a0;
@@ -189,12 +321,7 @@ impl Coef {
         // (the trapezoidal ½(fₙ + f₊) on a segment, the discrete gradient of V₊ across
         // segments): f̄·Δr + P = V₊(r₊) − Vₙ(rₙ) as without friction, so the audit closes.
         let (f1, v1, par) = if FRIC {
-            let (f1, v1) = if o.s > 0 {
-                let gp = fdf.seg(o.s, c, b, phase, torque);
-                (gp.force(o.r), gp.potential(o.r))
-            } else {
-                (o.f, o.v)
-            };
+            let (f1, v1) = phys;
             let dr = o.r - p.r;
             let (fbar, par) = if o.cross {
                 let vn = fdf.seg(o.sn, c, b, phase, torque).potential(p.r);
@@ -256,4 +383,47 @@ pub(crate) fn range_warning(fdf: &FdfMesh, beyond: usize, steps: usize, f_max: f
         f_max * rb,
         (f_max * rb * 1.2).ceil()
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::table::PhaseTable;
+
+    #[test]
+    fn packed_drive_segments_are_the_law_s_segments() {
+        // Three rows over 4 phases (a hardening law): at any phase, every packed drive segment
+        // (the extrapolated one included) has the law's lower knot, slope ΔF/Δh, force and
+        // potential at the lower knot, and for the rows its upper knot: the same linear
+        // interpolations of the same numbers, so 1e-14 relative (a few roundings).
+        let t = PhaseTable::new(
+            vec![50.0, 100.0, 200.0],
+            4,
+            vec![
+                1e-6, 1.2e-6, 0.9e-6, 1.1e-6, 1.6e-6, 1.9e-6, 1.5e-6, 1.7e-6, 2.6e-6, 2.9e-6,
+                2.4e-6, 2.8e-6,
+            ],
+        )
+        .unwrap();
+        let law = ForceDeflection::new(&t, 0.05).unwrap();
+        let m = FdfMesh::new(&law, None);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * a.abs().max(b.abs()).max(1e-300);
+        for phase in [0.0, 0.1, 0.37, 0.5, 0.74, 0.99] {
+            let c = law.cell(phase);
+            for j in 1..=m.top {
+                let (d, g) = (m.drive(j, c), law.segment(j as usize, c));
+                assert!(close(d.h0, g.h0), "{phase} {j}: h0 {} {}", d.h0, g.h0);
+                assert!(close(d.df / d.dh, g.k), "{phase} {j}: k");
+                assert!(
+                    close(d.f0, g.f0) && close(d.v0, g.v0),
+                    "{phase} {j}: f0, v0"
+                );
+                if j < m.top {
+                    assert!(close(d.h0 + d.dh, g.h1), "{phase} {j}: h1");
+                } else {
+                    assert!(g.h1.is_infinite());
+                }
+            }
+        }
+    }
 }
