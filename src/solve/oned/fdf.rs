@@ -37,10 +37,15 @@ pub(crate) struct FdfMesh {
 /// slope is ΔF/Δh, never formed on that path.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Drive {
+    /// Approach at the lower knot h_a (m).
     pub h0: f64,
+    /// Segment width Δh (m).
     pub dh: f64,
+    /// Potential at h_a (J).
     pub v0: f64,
+    /// Force at h_a (N).
     pub f0: f64,
+    /// Force rise over the segment ΔF (N).
     pub df: f64,
 }
 
