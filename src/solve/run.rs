@@ -381,6 +381,11 @@ impl EnvelopeRecorder {
         }
     }
 
+    /// True when the recorder records (envelopes were asked for).
+    pub fn is_on(&self) -> bool {
+        self.on
+    }
+
     /// Add the step at time `t` (s) in mesh cycle `cycle` (its whole number of cycles), speed
     /// `w` (rad/s), force `f` (N), deflection `d` (m), DTE `x` (m); a new cycle closes the last.
     #[inline(always)]

@@ -212,6 +212,66 @@ mod tests {
     }
 
     #[test]
+    fn the_fused_bookkeeping_gives_the_two_pass_results() {
+        // Without envelopes the stepping pass books every step itself (newmark.rs `Book`,
+        // recording through `Sink`); with envelopes a second pass over the block buffer does
+        // it. The KS backlash case at Ω = 1 loses contact and impacts (crossings, a carried
+        // force difference q ≠ 0, runs on all branches), so both paths see every kind of step.
+        // They do the same operations on the same values, so every summary, the energy audit
+        // and every recorded sample must be equal exactly (0 tolerance: any difference is a
+        // step booked twice, skipped or booked with another step's values).
+        use crate::solve::oned::tests::{ks_model, run_for, speed_at};
+        let m = ks_model(1024);
+        let sp = run_for(&m, speed_at(&m, 1.0), 300.0);
+        let run = |envelopes: bool, every: usize| {
+            let rec = Record {
+                envelopes,
+                every,
+                ..Record::all()
+            };
+            let params = OnedParams {
+                steps_per_mesh: Some(64.0),
+                record: rec,
+                ..OnedParams::default()
+            };
+            simulate(&m, &sp, &params, &Control::none()).unwrap()
+        };
+        for every in [1, 7] {
+            let (two, one) = (run(true, every), run(false, every));
+            assert!(!two.envelopes.is_empty() && one.envelopes.is_empty());
+            assert_eq!(one.run.steps, two.run.steps);
+            assert_eq!(one.run.energy, two.run.energy);
+            assert_eq!(
+                (one.max_force, one.min_force),
+                (two.max_force, two.min_force)
+            );
+            assert_eq!(one.contact_loss_share, two.contact_loss_share);
+            assert_eq!(one.back_contact_share, two.back_contact_share);
+            for (a, b) in [
+                (&one.speed, &two.speed),
+                (&one.phase, &two.phase),
+                (&one.dte, &two.dte),
+                (&one.dte_velocity, &two.dte_velocity),
+                (&one.deflection, &two.deflection),
+                (&one.elastic_force, &two.elastic_force),
+                (&one.mesh_force, &two.mesh_force),
+            ] {
+                assert_eq!(a.len(), one.run.steps / every + 1);
+                assert_eq!(a, b);
+            }
+            assert_eq!(one.contact, two.contact);
+            // The branch counts against the recorded contact states (an independent count):
+            // with every step recorded, the share of steps 1..=n in free flight.
+            if every == 1 {
+                let free = one.contact[1..].iter().filter(|&&c| c == 0).count();
+                let steps = one.run.steps as f64;
+                assert_eq!(one.contact_loss_share, free as f64 / steps);
+                assert!(one.contact_loss_share > 0.1, "the KS case loses contact");
+            }
+        }
+    }
+
+    #[test]
     fn the_floor_loop_refuses_what_it_does_not_model() {
         let mut model = super::super::bench::paper_model().unwrap().clone();
         let sweep = super::super::bench::paper_sweep();

@@ -37,7 +37,7 @@ pub(crate) use super::checks::{
     input_warnings, mesh_law, plan, static_deflection, step_warnings,
 };
 use super::prepare::{Flank, Law, Mesh, Prepared, RowFlank};
-use super::results::{Divergence, OnedResults, Rec};
+use super::results::{Divergence, OnedResults, Rec, Sink};
 use super::{OnedError, OnedModel};
 use crate::control::Control;
 use crate::solve::contact::{self, Prev};
@@ -554,7 +554,7 @@ pub fn simulate(
         }
     };
     control.finish(WHAT);
-    Ok(prep.results(tally, rec, env))
+    Ok(prep.results(tally, rec.finish(), env))
 }
 
 /// The step loop with its flank laws: monomorphised for one stiffness row per flank (the
@@ -662,23 +662,14 @@ impl Prepared<'_> {
     }
 }
 
-/// Add a run of `steps` steps on branch `branch` to the free or back-contact count.
-#[cold]
-#[inline(never)]
-fn count_run(n_free: &mut usize, n_back: &mut usize, branch: i8, steps: usize) {
-    match branch {
-        0 => *n_free += steps,
-        -1 => *n_back += steps,
-        _ => {}
-    }
-}
-
 /// Steps per block of the step loop (THEORY.md §E.1 is unchanged by it): the stepping pass
-/// of a block keeps only the recursion in registers and writes each step's outputs into a
-/// block buffer; a second pass over the buffer does the bookkeeping (force extremes, branch
-/// counts, energy swing, envelopes, recording), out of the recursion's dependency chain. It
-/// divides `POLL_MASK + 1`, so the checks and the stop poll fall on block ends at the same
-/// steps as before.
+/// of a block keeps only the recursion in registers; the checks and the stop poll fall on
+/// block ends. Without envelopes, the FDF law and tooth friction the stepping pass also books
+/// every step itself ([`Book`], recording into [`Sink`]); otherwise it writes each step's
+/// outputs into a block buffer and a second pass over it does the bookkeeping (force
+/// extremes, branch counts, energy swing, envelopes, recording). It divides
+/// `POLL_MASK + 1`, so the checks and the stop poll fall on block ends at the same steps as
+/// before.
 const BLOCK: usize = 128;
 const _: () = assert!((POLL_MASK + 1).is_multiple_of(BLOCK));
 
@@ -697,6 +688,88 @@ struct StepRow {
     /// The FDF potential (J), unused by the linear laws.
     v_mesh: f64,
     contact: i8,
+}
+
+/// What the step loop keeps of every step taken: the largest and least total mesh force
+/// (N), the range of the energy ½mẋ² + V sampled at the first step of each mesh cycle (J),
+/// the steps in free flight and on the back flank, and the recording countdown. Its loops
+/// copy it into locals (registers) and write it back once.
+#[derive(Clone, Copy)]
+struct Book {
+    fmax: f64,
+    fmin: f64,
+    e_max: f64,
+    e_min: f64,
+    /// Whole mesh cycles at the last energy sample (NaN before the first).
+    last_cycle: f64,
+    n_free: usize,
+    n_back: usize,
+    /// Steps to the next recorded one; `usize::MAX` (never reached) without recording.
+    countdown: usize,
+    /// Record every `every`-th step.
+    every: usize,
+    /// True with the FDF law (the mesh energy is then the potential `v_mesh`).
+    fdf: bool,
+}
+
+impl Book {
+    /// Count `steps` steps on branch `contact` (1 drive, 0 free, −1 back).
+    #[inline(always)]
+    fn count(&mut self, contact: i8, steps: usize) {
+        match contact {
+            0 => self.n_free += steps,
+            -1 => self.n_back += steps,
+            _ => {}
+        }
+    }
+
+    /// Book the step in mesh cycle `cycle` (whole cycles) at speed `w` (rad/s) and phase
+    /// `phase` with DTE `x` (m), velocity `v` (m/s), FDF potential `v_mesh` (J) and output
+    /// `o`, with mass `m` (kg) and dead-zone half-width `b` (m), recording into `sink` when
+    /// the countdown ends. The same arithmetic as the bookkeeping pass of before (so the
+    /// same extremes, energy range and counts); no call, no branch on the recursion.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &mut self,
+        cycle: f64,
+        [w, phase, x, v, v_mesh]: [f64; 5],
+        o: &Out,
+        m: f64,
+        b: f64,
+        sink: &mut Sink,
+    ) {
+        if cycle != self.last_cycle {
+            self.last_cycle = cycle;
+            let e = State {
+                v,
+                prev: Prev {
+                    r: o.delta,
+                    f: o.elastic,
+                    s: o.contact,
+                },
+                v_mesh,
+                fdf: self.fdf,
+                ..State::default()
+            }
+            .energy(m, b);
+            self.e_max = self.e_max.max(e);
+            self.e_min = self.e_min.min(e);
+        }
+        // `max`/`min` without their NaN handling: the force of a step that passed the
+        // divergence test is finite (finite δ and stiffness), and so is the initial one.
+        if o.total > self.fmax {
+            self.fmax = o.total;
+        }
+        if o.total < self.fmin {
+            self.fmin = o.total;
+        }
+        self.countdown -= 1;
+        if self.countdown == 0 {
+            self.countdown = self.every;
+            sink.write(w, phase, x, v, o);
+        }
+    }
 }
 
 /// Step from the initial state to the end of the run, a stop request or a divergence,
@@ -718,11 +791,6 @@ where
     let clock = SpeedClock::new(p.speed);
     let mut piece = clock.piece(dt);
     let mut st = p.st0;
-    let (mut fmax, mut fmin) = (p.out0.total, p.out0.total);
-    let (mut n_free, mut n_back) = (0usize, 0usize);
-    // The branch of the current run of steps and its first step.
-    let (mut run_branch, mut run_start) = (st.prev.s, 1usize);
-    let mut countdown = every;
     let mut taken = 0usize;
     let mut divergence = None;
     let mut stopped = false;
@@ -736,10 +804,24 @@ where
         ..Sums::default()
     };
     let e0 = st.energy(m, b);
-    let (mut e_max, mut e_min) = (e0, e0);
-    let mut last_cycle = f64::NAN;
+    let rec_on = p.any_series;
+    let mut book = Book {
+        fmax: p.out0.total,
+        fmin: p.out0.total,
+        e_max: e0,
+        e_min: e0,
+        last_cycle: f64::NAN,
+        n_free: 0,
+        n_back: 0,
+        countdown: if rec_on { every } else { usize::MAX },
+        every: if rec_on { every } else { usize::MAX },
+        fdf: st.fdf,
+    };
+    // The stepping pass books the steps itself unless a step needs what only the
+    // bookkeeping pass does (envelopes) or the loop is the single one (FDF, friction).
+    let fused = !FDF && !FRIC && !env.is_on();
+    let mut sink = rec.sink();
     let mut acc = Acc::default();
-    let (rec_on, fdf_state) = (p.any_series, st.fdf);
     let mut block = [StepRow::default(); BLOCK];
     let mut n0 = 1usize;
     while n0 <= n_steps {
@@ -747,70 +829,37 @@ where
         // The stepping pass: the recursion and what must see every step's state.
         let (last, div) = step_block::<EXC, VAR, FDF, FRIC, KD, KB>(
             p,
-            kd,
-            kb,
+            (kd, kb),
             &clock,
             &mut piece,
-            &mut st,
-            &mut sums,
-            &mut acc,
+            (&mut st, &mut sums, &mut acc),
+            (fused, &mut book, &mut sink),
             [n0, n1],
             &mut block,
         );
         if div.is_some() {
             divergence = div;
         }
-        // The bookkeeping pass over the steps n0..=last.
-        for (n, r) in (n0..=last).zip(block.iter()) {
-            if r.cycle != last_cycle {
-                last_cycle = r.cycle;
-                let e = State {
-                    v: r.v,
-                    prev: Prev {
-                        r: r.delta,
-                        f: r.elastic,
-                        s: r.contact,
-                    },
-                    v_mesh: r.v_mesh,
-                    fdf: fdf_state,
-                    ..State::default()
-                }
-                .energy(m, b);
-                e_max = e_max.max(e);
-                e_min = e_min.min(e);
-            }
-            // `max`/`min` without their NaN handling: the force of a step that passed the
-            // divergence test is finite (finite δ and stiffness), and so is the initial one.
-            if r.total > fmax {
-                fmax = r.total;
-            }
-            if r.total < fmin {
-                fmin = r.total;
-            }
-            // Steps per branch counted by runs: a run ends (rarely) where the branch changes.
-            if r.contact != run_branch {
-                count_run(&mut n_free, &mut n_back, run_branch, n - run_start);
-                (run_branch, run_start) = (r.contact, n);
-            }
-            env.add(r.cycle, n as f64 * dt, r.w, r.total, r.delta, r.x);
-            if rec_on {
-                countdown -= 1;
-                if countdown == 0 {
-                    countdown = every;
-                    rec.push_parts(
-                        r.w,
-                        r.phase,
-                        r.x,
-                        r.v,
-                        &Out {
-                            delta: r.delta,
-                            elastic: r.elastic,
-                            total: r.total,
-                            contact: r.contact,
-                            loss: 0.0,
-                        },
-                    );
-                }
+        if !fused {
+            // The bookkeeping pass over the steps n0..=last.
+            for (n, r) in (n0..=last).zip(block.iter()) {
+                let o = Out {
+                    delta: r.delta,
+                    elastic: r.elastic,
+                    total: r.total,
+                    contact: r.contact,
+                    loss: 0.0,
+                };
+                book.add(
+                    r.cycle,
+                    [r.w, r.phase, r.x, r.v, r.v_mesh],
+                    &o,
+                    m,
+                    b,
+                    &mut sink,
+                );
+                book.count(r.contact, 1);
+                env.add(r.cycle, n as f64 * dt, r.w, r.total, r.delta, r.x);
             }
         }
         taken = last;
@@ -821,8 +870,8 @@ where
             let (w_in, diss, exc) = coef.audit(&sums);
             (ledger.w_in, ledger.diss, ledger.exc) = (w_in + st.force * st.x, diss, exc);
             ledger.fric = coef.friction_work(&sums);
-            ledger.track(e_max);
-            ledger.track(e_min);
+            ledger.track(book.e_max);
+            ledger.track(book.e_min);
             ledger.check(st.energy(m, b));
             if poll(control, WHAT, n1, n_steps) {
                 stopped = true;
@@ -831,25 +880,21 @@ where
         }
         n0 = n1 + 1;
     }
+    let written = sink.len;
+    rec.resume(written);
     (ledger.w_in, ledger.diss, ledger.exc) = coef.audit(&sums);
     ledger.fric = coef.friction_work(&sums);
-    ledger.track(e_max);
-    ledger.track(e_min);
-    count_run(
-        &mut n_free,
-        &mut n_back,
-        run_branch,
-        (taken + 1).saturating_sub(run_start),
-    );
+    ledger.track(book.e_max);
+    ledger.track(book.e_min);
     if taken == n_steps && n_steps & POLL_MASK != 0 {
         control.report(WHAT, n_steps as u64, n_steps as u64);
     }
     Tally {
         taken,
-        fmax,
-        fmin,
-        n_free,
-        n_back,
+        fmax: book.fmax,
+        fmin: book.fmin,
+        n_free: book.n_free,
+        n_back: book.n_back,
         divergence,
         stopped,
         ledger,
@@ -871,23 +916,50 @@ struct Acc {
     input: f64,
 }
 
-/// The stepping pass of the steps `n0..=n1` (`span`) into `block`: the recursion, the
-/// per-step sums and the divergence test. Out of line, with the state, the sums and the clock
-/// piece copied into locals and written back at the end, so the register allocator sees the
-/// recursion alone (inlined into the whole loop it spilled the state to the stack: the loop
-/// ran at 55 % of the floor loop's speed). Returns the last step that passed the divergence
-/// test and the divergence, if any.
+/// 2⁶³ as a float: the leaf loop's signed conversions of the mesh cycles hold below it.
+const I64_EDGE: f64 = 9_223_372_036_854_775_808.0;
+
+/// The last step n of `from..=to` such that the clock piece holds every step of `from..=n`
+/// at its time n·Δt (`from − 1` when it does not hold `from`): t rises with n, so only the
+/// piece's end `hi` bounds it. Computed once per run of steps, so the leaf loop tests no time.
+fn piece_end(piece: &ClockPiece, dt: f64, from: usize, to: usize) -> usize {
+    if from > to || !piece.holds(from as f64 * dt) {
+        return from - 1;
+    }
+    // An estimate from hi/Δt (infinite or NaN cases land on `to` or `from`), then corrected
+    // with the loop's own time expression n as f64 * Δt, so the test is exactly `holds`.
+    let est = piece.hi / dt;
+    let mut n = if est >= to as f64 {
+        to
+    } else {
+        (est as usize).clamp(from, to)
+    };
+    while n < to && ((n + 1) as f64 * dt) < piece.hi {
+        n += 1;
+    }
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    while n > from && !((n as f64 * dt) < piece.hi) {
+        n -= 1;
+    }
+    n
+}
+
+/// The stepping pass of the steps `n0..=n1` (`span`): the recursion, the per-step sums and
+/// the divergence test; with `fused` (the first of `book_io`) also the bookkeeping of every
+/// step into the [`Book`] and the [`Sink`], else each step's outputs into `block`. Out of
+/// line, with the state, the sums and the clock piece copied into locals and written back at
+/// the end, so the register allocator sees the recursion alone (inlined into the whole loop
+/// it spilled the state to the stack: the loop ran at 55 % of the floor loop's speed).
+/// Returns the last step that passed the divergence test and the divergence, if any.
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
 fn step_block<const EXC: bool, const VAR: bool, const FDF: bool, const FRIC: bool, KD, KB>(
     p: &Prepared,
-    kd: KD,
-    kb: KB,
+    (kd, kb): (KD, KB),
     clock: &SpeedClock,
     piece_io: &mut ClockPiece,
-    st_io: &mut State,
-    sums_io: &mut Sums,
-    acc_io: &mut Acc,
+    (st_io, sums_io, acc_io): (&mut State, &mut Sums, &mut Acc),
+    (fused, book_io, sink): (bool, &mut Book, &mut Sink),
     span: [usize; 2],
     block: &mut [StepRow; BLOCK],
 ) -> (usize, Option<Divergence>)
@@ -900,9 +972,11 @@ where
     let dt = p.run.step;
     let zf = mesh.teeth as f64 / (2.0 * PI);
     let inv_rb1 = 1.0 / mesh.r_b1;
+    let (m, b) = (mesh.m, mesh.b);
     let torque_at = |t: f64| mesh.const_torque.unwrap_or_else(|| model.torque.torque(t));
     let tq_c = mesh.const_torque.unwrap_or(0.0); // read only when !VAR: the constant torque
     let (mut st, mut sums, mut piece, mut acc) = (*st_io, *sums_io, *piece_io, *acc_io);
+    let mut book = *book_io;
     let mut last = n1;
     let mut divergence = None;
     // Runs of steps on one branch within one clock piece go through `same_run`, which calls
@@ -914,31 +988,46 @@ where
     while !FDF && !FRIC && from <= n1 {
         // Without a carried force difference (no impact yet, the common case) the run is
         // compiled with q ≡ 0, which keeps its test off the recursion's dependency chain.
-        let rows = &mut block[from - n0..];
-        let (next, failed) = if st.q == 0.0 {
-            same_run::<EXC, VAR, FRIC, true, KD, KB>(
+        let span = [from, n1];
+        let no_q = st.q == 0.0;
+        let state = (&mut st, &mut sums, &mut book);
+        let (next, failed) = match (no_q, fused) {
+            (true, true) => same_run::<EXC, VAR, true, true, KD, KB>(
                 p,
-                kd,
-                kb,
+                (kd, kb),
                 &piece,
-                &mut st,
-                &mut sums,
-                &mut acc,
-                [from, n1],
-                rows,
-            )
-        } else {
-            same_run::<EXC, VAR, FRIC, false, KD, KB>(
+                state,
+                sink,
+                span,
+                &mut [],
+            ),
+            (false, true) => same_run::<EXC, VAR, false, true, KD, KB>(
                 p,
-                kd,
-                kb,
+                (kd, kb),
                 &piece,
-                &mut st,
-                &mut sums,
-                &mut acc,
-                [from, n1],
-                rows,
-            )
+                state,
+                sink,
+                span,
+                &mut [],
+            ),
+            (true, false) => same_run::<EXC, VAR, true, false, KD, KB>(
+                p,
+                (kd, kb),
+                &piece,
+                state,
+                sink,
+                span,
+                &mut block[from - n0..],
+            ),
+            (false, false) => same_run::<EXC, VAR, false, false, KD, KB>(
+                p,
+                (kd, kb),
+                &piece,
+                state,
+                sink,
+                span,
+                &mut block[from - n0..],
+            ),
         };
         if failed {
             let t = next as f64 * dt;
@@ -973,28 +1062,36 @@ where
             kd,
             kb,
         );
-        if FRIC {
-            acc.loss += o.elastic.max(0.0) * w * o.loss;
-            acc.input += tq * w;
-        }
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(o.delta.abs() <= limit) {
             divergence = Some(diverged(t, w, o.delta, limit));
             last = n - 1;
             break;
         }
-        block[n - n0] = StepRow {
-            cycle: whole as f64,
-            w,
-            phase,
-            x: st.x,
-            v: st.v,
-            delta: o.delta,
-            elastic: o.elastic,
-            total: o.total,
-            v_mesh: st.v_mesh,
-            contact: o.contact,
-        };
+        if fused {
+            book.add(
+                whole as f64,
+                [w, phase, st.x, st.v, st.v_mesh],
+                &o,
+                m,
+                b,
+                sink,
+            );
+            book.count(o.contact, 1);
+        } else {
+            block[n - n0] = StepRow {
+                cycle: whole as f64,
+                w,
+                phase,
+                x: st.x,
+                v: st.v,
+                delta: o.delta,
+                elastic: o.elastic,
+                total: o.total,
+                v_mesh: st.v_mesh,
+                contact: o.contact,
+            };
+        }
         from = n + 1;
     }
     if FDF || FRIC {
@@ -1059,27 +1156,30 @@ where
         }
     }
     (*st_io, *sums_io, *piece_io, *acc_io) = (st, sums, piece, acc);
+    *book_io = book;
     (last, divergence)
 }
 
-/// The steps `from..=to` (`span`) into `rows` while each stays on its branch and within
-/// `piece`: the same steps as [`Coef::step_laws`] (THEORY.md §E.1), in a loop that calls no
-/// function, so that no call clobbers the registers holding the recursion (with the crossing
-/// and the clock's next piece in the same loop, the predictors went through the stack).
-/// Returns the first step not taken (`to + 1` when all were) and whether that step was taken
-/// and failed its divergence test (its state is then in `st`). `NO_Q` when the carried force
-/// difference q is zero at the start: it then stays zero over the run (only a crossing sets
-/// it, §E.4), and the loop is compiled with q ≡ 0.
+/// The steps `from..=to` (`span`) while each stays on its branch and within `piece`: the
+/// same steps as [`Coef::step_laws`] (THEORY.md §E.1), in a loop that calls no function, so
+/// that no call clobbers the registers holding the recursion (with the crossing and the
+/// clock's next piece in the same loop, the predictors went through the stack). With `FUSED`
+/// each step is booked into the [`Book`] (the third of `state`) and recorded into `sink`
+/// in the same loop: that work is off the recursion's dependency chain, so it runs in the
+/// chain's latency (the divisions) instead of in a second pass after it; without, each
+/// step's outputs go into `rows`. The end of the clock piece is found before the loop
+/// ([`piece_end`]), so the loop tests no time. Returns the first step not taken (`to + 1`
+/// when all were) and whether that step was taken and failed its divergence test (its state
+/// is then in `st`). `NO_Q` when the carried force difference q is zero at the start: it
+/// then stays zero over the run (only a crossing sets it, §E.4), and the loop is compiled
+/// with q ≡ 0.
 #[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn same_run<const EXC: bool, const VAR: bool, const FRIC: bool, const NO_Q: bool, KD, KB>(
+fn same_run<const EXC: bool, const VAR: bool, const NO_Q: bool, const FUSED: bool, KD, KB>(
     p: &Prepared,
-    kd: KD,
-    kb: KB,
+    (kd, kb): (KD, KB),
     piece: &ClockPiece,
-    st_io: &mut State,
-    sums_io: &mut Sums,
-    acc_io: &mut Acc,
+    (st_io, sums_io, book_io): (&mut State, &mut Sums, &mut Book),
+    sink_io: &mut Sink,
     span: [usize; 2],
     rows: &mut [StepRow],
 ) -> (usize, bool)
@@ -1092,38 +1192,47 @@ where
     let dt = p.run.step;
     let zf = mesh.teeth as f64 / (2.0 * PI);
     let inv_rb1 = 1.0 / mesh.r_b1;
+    let (m, b) = (mesh.m, mesh.b);
     let torque_at = |t: f64| mesh.const_torque.unwrap_or_else(|| model.torque.torque(t));
     let tq_c = mesh.const_torque.unwrap_or(0.0); // read only when !VAR: the constant torque
-    let (mut st, mut sums, piece, mut acc) = (*st_io, *sums_io, *piece, *acc_io);
+    let (mut st, mut sums, piece, mut book) = (*st_io, *sums_io, *piece, *book_io);
+    // The sink as a local (its cursor in a register: no store through the slices can
+    // reach it).
+    let mut sink = sink_io.reborrow();
     if NO_Q {
         // Exactly the value it has (the caller tested it): a constant for the compiler.
         st.q = 0.0;
     }
-    let mut next = to + 1;
+    let end = piece_end(&piece, dt, from, to);
+    let mut next = end + 1;
     let mut failed = false;
-    for (n, row) in (from..=to).zip(rows.iter_mut()) {
-        let t = n as f64 * dt;
-        if !piece.holds(t) {
-            next = n;
-            break;
-        }
+    // Every step of the run stays on the branch it starts on.
+    let branch = st.prev.s;
+    for n in from..=end {
+        // n < 2⁶³: the signed conversion gives the same float as `n as f64` in one instruction
+        // (the unsigned one takes five on x86-64 without AVX-512).
+        let t = (n as i64) as f64 * dt;
         let (theta, w) = piece.at(t);
         let cycles = zf * theta;
-        let whole = cycles as u64; // cycles ≥ 0: truncation is floor, without a libm call
-        let phase = cycles - whole as f64;
-        if phase < 0.0 {
-            // Before the start angle (never in a run from θ = 0): the stiffness row's libm
-            // `floor` path, a call, is taken by the full step instead.
+        if !(0.0..I64_EDGE).contains(&cycles) {
+            // Before the start angle (never in a run from θ = 0), where the full step's
+            // phase is negative (the stiffness row's libm `floor` path, a call), or beyond
+            // 2⁶³ cycles: taken by the full step instead.
             next = n;
             break;
         }
+        // 0 ≤ cycles < 2⁶³: truncation is floor (no libm call), and the signed conversions
+        // give exactly the full step's `cycles as u64` and `whole as f64`, in one instruction
+        // each instead of about ten and five.
+        let whole = (cycles as i64) as f64;
+        let phase = cycles - whole;
         let (tq, force) = if VAR {
             let tq = torque_at(t);
             (tq, tq * inv_rb1)
         } else {
             (tq_c, st.force)
         };
-        let Some(o) = coef.step_try::<EXC, VAR, FRIC, true, KD, KB>(
+        let Some(o) = coef.step_try::<EXC, VAR, false, true, KD, KB>(
             mesh,
             &mut st,
             &mut sums,
@@ -1134,31 +1243,79 @@ where
             next = n;
             break;
         };
-        if FRIC {
-            // The mesh power loss N·(ω1 + ω2)·L(φ) (§A.11; the factor applied at the end), on
-            // the drive flank only (N ≤ 0 elsewhere), and the input power T·ω1.
-            acc.loss += o.elastic.max(0.0) * w * o.loss;
-            acc.input += tq * w;
-        }
         // One comparison: false for NaN as for |δ| beyond the limit.
         #[allow(clippy::neg_cmp_op_on_partial_ord)]
         if !(o.delta.abs() <= limit) {
             (next, failed) = (n, true);
             break;
         }
-        *row = StepRow {
-            cycle: whole as f64,
-            w,
-            phase,
-            x: st.x,
-            v: st.v,
-            delta: o.delta,
-            elastic: o.elastic,
-            total: o.total,
-            v_mesh: st.v_mesh,
-            contact: o.contact,
-        };
+        if FUSED {
+            book.add(
+                whole,
+                [w, phase, st.x, st.v, st.v_mesh],
+                &o,
+                m,
+                b,
+                &mut sink,
+            );
+        } else if let Some(row) = rows.get_mut(n - from) {
+            *row = StepRow {
+                cycle: whole,
+                w,
+                phase,
+                x: st.x,
+                v: st.v,
+                delta: o.delta,
+                elastic: o.elastic,
+                total: o.total,
+                v_mesh: st.v_mesh,
+                contact: o.contact,
+            };
+        }
     }
-    (*st_io, *sums_io, *acc_io) = (st, sums, acc);
+    if FUSED {
+        // The steps taken and booked: from..next, one branch (a failed step is not booked).
+        book.count(branch, next - from);
+    }
+    let written = sink.len;
+    sink_io.len = written;
+    (*st_io, *sums_io, *book_io) = (st, sums, book);
     (next, failed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn piece_end_is_the_last_step_the_piece_holds() {
+        // Against the definition: step by step, the longest run from `from` that `holds`
+        // (exact: the same time expression n·Δt in both). A run-up has three pieces (before
+        // t = 0, the ramp, the constant speed after it); steps that land exactly on the
+        // ramp's end (Δt dividing it) and steps that do not are both tried.
+        for (duration, dt) in [(1.0, 1.0 / 64.0), (1.0, 0.013), (0.3, 0.1)] {
+            let speed = SpeedProfile::Runup {
+                from: 10.0,
+                to: 100.0,
+                duration,
+            };
+            let clock = SpeedClock::new(&speed);
+            let to = (3.0 * duration / dt) as usize;
+            for from in 1..=to {
+                let piece = clock.piece(from as f64 * dt);
+                for end in [from, from + 1, (from + 5).min(to), to] {
+                    let mut want = from - 1;
+                    while want < end && piece.holds((want + 1) as f64 * dt) {
+                        want += 1;
+                    }
+                    assert_eq!(piece_end(&piece, dt, from, end), want, "{from}..={end}");
+                }
+                // A piece that does not hold `from` (the one before it) gives no step.
+                let before = clock.piece(-1.0);
+                if !before.holds(from as f64 * dt) {
+                    assert_eq!(piece_end(&before, dt, from, to), from - 1);
+                }
+            }
+        }
+    }
 }

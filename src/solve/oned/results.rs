@@ -320,9 +320,11 @@ impl OnedResults {
     }
 }
 
-/// Recording buffers, allocated once before the loop.
+/// Recording buffers, allocated once before the loop at their full length (zeroed pages
+/// from the allocator, written by the step loop at a cursor and cut to it by [`Rec::finish`]),
+/// so that recording a step is a store and never a call (no `Vec::push` growth path in the
+/// step loop: a call there spills the recursion's registers, docs/BENCHMARKS.md).
 pub(crate) struct Rec {
-    pub flags: Record,
     pub speed: Vec<f64>,
     pub phase: Vec<f64>,
     pub dte: Vec<f64>,
@@ -331,58 +333,128 @@ pub(crate) struct Rec {
     pub elastic: Vec<f64>,
     pub total: Vec<f64>,
     pub contact: Vec<i8>,
+    /// Samples written so far.
+    len: usize,
+}
+
+/// The recording buffers as slices and the cursor (samples written), for the step loop: a
+/// series not recorded is an empty slice, so writing a sample needs no flag test.
+pub(crate) struct Sink<'a> {
+    speed: &'a mut [f64],
+    phase: &'a mut [f64],
+    dte: &'a mut [f64],
+    dte_velocity: &'a mut [f64],
+    deflection: &'a mut [f64],
+    elastic: &'a mut [f64],
+    total: &'a mut [f64],
+    contact: &'a mut [i8],
+    /// Samples written so far.
+    pub len: usize,
+}
+
+impl Sink<'_> {
+    /// The same buffers and cursor, borrowed for a loop that keeps the cursor in a local.
+    pub(crate) fn reborrow(&mut self) -> Sink<'_> {
+        Sink {
+            speed: &mut *self.speed,
+            phase: &mut *self.phase,
+            dte: &mut *self.dte,
+            dte_velocity: &mut *self.dte_velocity,
+            deflection: &mut *self.deflection,
+            elastic: &mut *self.elastic,
+            total: &mut *self.total,
+            contact: &mut *self.contact,
+            len: self.len,
+        }
+    }
+
+    /// Write the sample at speed `w` (rad/s), phase `phase` with DTE `x` (m), its velocity
+    /// `v` (m/s) and the step's output `o` at the cursor; past the buffers' length (never:
+    /// they hold every planned sample) nothing is written.
+    #[inline(always)]
+    pub(crate) fn write(&mut self, w: f64, phase: f64, x: f64, v: f64, o: &Out) {
+        let k = self.len;
+        let put = |s: &mut [f64], value: f64| {
+            if let Some(slot) = s.get_mut(k) {
+                *slot = value;
+            }
+        };
+        put(self.speed, w);
+        put(self.phase, phase);
+        put(self.dte, x);
+        put(self.dte_velocity, v);
+        put(self.deflection, o.delta);
+        put(self.elastic, o.elastic);
+        put(self.total, o.total);
+        if let Some(slot) = self.contact.get_mut(k) {
+            *slot = o.contact;
+        }
+        self.len = k + 1;
+    }
 }
 
 impl Rec {
     pub(crate) fn new(flags: &Record, samples: usize) -> Rec {
-        let cap = |on: bool| Vec::with_capacity(if on { samples } else { 0 });
+        // `vec![0.0; n]` takes zeroed pages from the allocator (no pass over the memory).
+        let full = |on: bool| vec![0.0f64; if on { samples } else { 0 }];
         Rec {
-            speed: cap(flags.speed),
-            phase: cap(flags.phase),
-            dte: cap(flags.dte),
-            dte_velocity: cap(flags.dte_velocity),
-            deflection: cap(flags.deflection),
-            elastic: cap(flags.elastic_force),
-            total: cap(flags.mesh_force),
-            contact: Vec::with_capacity(if flags.contact { samples } else { 0 }),
-            flags: flags.clone(),
+            speed: full(flags.speed),
+            phase: full(flags.phase),
+            dte: full(flags.dte),
+            dte_velocity: full(flags.dte_velocity),
+            deflection: full(flags.deflection),
+            elastic: full(flags.elastic_force),
+            total: full(flags.mesh_force),
+            contact: vec![0i8; if flags.contact { samples } else { 0 }],
+            len: 0,
         }
+    }
+
+    /// The buffers for the step loop, the cursor where it stands; [`Rec::resume`] takes the
+    /// cursor back.
+    pub(crate) fn sink(&mut self) -> Sink<'_> {
+        Sink {
+            speed: &mut self.speed,
+            phase: &mut self.phase,
+            dte: &mut self.dte,
+            dte_velocity: &mut self.dte_velocity,
+            deflection: &mut self.deflection,
+            elastic: &mut self.elastic,
+            total: &mut self.total,
+            contact: &mut self.contact,
+            len: self.len,
+        }
+    }
+
+    /// Take back the cursor `len` of a [`Sink`] of these buffers.
+    pub(crate) fn resume(&mut self, len: usize) {
+        self.len = len;
     }
 
     #[inline(always)]
     pub(crate) fn push(&mut self, w: f64, phase: f64, st: &State, o: &Out) {
-        self.push_parts(w, phase, st.x, st.v, o);
+        let mut sink = self.sink();
+        sink.write(w, phase, st.x, st.v, o);
+        let len = sink.len;
+        self.resume(len);
     }
 
-    /// Record a step at speed `w` (rad/s), phase `phase` with DTE `x` (m), its velocity `v`
-    /// (m/s) and the step's output `o`.
-    #[inline(always)]
-    pub(crate) fn push_parts(&mut self, w: f64, phase: f64, x: f64, v: f64, o: &Out) {
-        let f = &self.flags;
-        if f.speed {
-            self.speed.push(w);
+    /// The buffers cut to the samples written.
+    pub(crate) fn finish(mut self) -> Rec {
+        let n = self.len;
+        for s in [
+            &mut self.speed,
+            &mut self.phase,
+            &mut self.dte,
+            &mut self.dte_velocity,
+            &mut self.deflection,
+            &mut self.elastic,
+            &mut self.total,
+        ] {
+            s.truncate(n);
         }
-        if f.phase {
-            self.phase.push(phase);
-        }
-        if f.dte {
-            self.dte.push(x);
-        }
-        if f.dte_velocity {
-            self.dte_velocity.push(v);
-        }
-        if f.deflection {
-            self.deflection.push(o.delta);
-        }
-        if f.elastic_force {
-            self.elastic.push(o.elastic);
-        }
-        if f.mesh_force {
-            self.total.push(o.total);
-        }
-        if f.contact {
-            self.contact.push(o.contact);
-        }
+        self.contact.truncate(n);
+        self
     }
 }
 
