@@ -81,8 +81,16 @@ impl Law {
 #[inline(always)]
 fn index(n: usize, phase: f64) -> (usize, f64) {
     let s = phase * n as f64;
-    let i = s as usize;
-    let f = s - i as f64;
+    // On [0, 2⁶³) (every step: the phase is below 1) the signed conversions give exactly the
+    // unsigned ones, in one instruction each instead of about ten and five on x86-64.
+    let (i, fi) = if (0.0..9_223_372_036_854_775_808.0).contains(&s) {
+        let i = s as i64;
+        (i as usize, i as f64)
+    } else {
+        let i = s as usize;
+        (i, i as f64)
+    };
+    let f = s - fi;
     (if i < n { i } else { i % n }, f)
 }
 
