@@ -31,6 +31,9 @@ pub(super) struct Audit {
     force: Vec<(usize, f64)>,
     /// False without any damping matrix (the loss loop is skipped).
     damped: bool,
+    /// False when the only damping is the modal low-rank term: C v ≡ 0 then, and the n-long
+    /// part of the loss loop adds exact zeros (skipped).
+    matrix: bool,
     /// True when the load scale varies over the run.
     varying: bool,
     /// Fᵀx₀ (for a constant load).
@@ -98,6 +101,7 @@ impl Audit {
                 .map(|i| (i, space.force[i]))
                 .collect(),
             damped: space.is_damped(),
+            matrix: space.has_damping_matrix(),
             varying,
             phi0: dot(&space.force, x),
             cv: vec![0.0; n],
@@ -128,11 +132,15 @@ impl Audit {
         let m = self.t_prev.len();
         if k >= 2 {
             let mut d = 0.0;
-            let rows = self.c_prev.iter_mut().zip(&self.cv).zip(&mut self.cv_prev);
-            for (((cp, &c), cvp), (vp, &vi)) in rows.zip(self.v_prev.iter_mut().zip(v)) {
-                let cvk = 0.5 * (*cp + c);
-                d += (*vp + vi) * (*cvp + cvk);
-                (*cvp, *vp, *cp) = (cvk, vi, c);
+            // Without a damping matrix C ṽ ≡ 0 and this loop adds exact zeros: skipped (the
+            // modal term's n-long pass is the whole cost of the damped step there).
+            if self.matrix {
+                let rows = self.c_prev.iter_mut().zip(&self.cv).zip(&mut self.cv_prev);
+                for (((cp, &c), cvp), (vp, &vi)) in rows.zip(self.v_prev.iter_mut().zip(v)) {
+                    let cvk = 0.5 * (*cp + c);
+                    d += (*vp + vi) * (*cvp + cvk);
+                    (*cvp, *vp, *cp) = (cvk, vi, c);
+                }
             }
             let modal = self.t_prev.iter().zip(&scratch[..m]).zip(&mut self.tv_prev);
             for (((&tp, &t), tvp), &inv) in modal.zip(self.inv_d.iter()) {

@@ -144,7 +144,10 @@ fn damped_step(
 /// A benchmark model: the assembled System and its mesh stiffness table, or why not.
 type Model = Result<(System, PhaseTable), String>;
 
-/// The damped-step benchmark note: per model, the medians of 3 interleaved per-step ratios
+/// Interleaved pairs per figure of the damped-step and probe-cost cases (their median is quoted).
+const PAIRS: usize = 5;
+
+/// The damped-step benchmark note: per model, the medians of 5 interleaved per-step ratios
 /// modal/undamped and Rayleigh/undamped (issue 19: ≤ 1.3×), with the load before and after.
 fn damped_note() -> String {
     let load0 = crate::fe::examples::load_average();
@@ -172,7 +175,7 @@ fn damped_note() -> String {
         };
         let (mut modal, mut rayleigh) = (Vec::new(), Vec::new());
         let (mut last, mut what) = ((0.0, 0.0, 0.0), String::new());
-        for _ in 0..3 {
+        for _ in 0..PAIRS {
             let mut t = [0.0; 3];
             for (ti, d) in t
                 .iter_mut()
@@ -196,7 +199,7 @@ fn damped_note() -> String {
         rayleigh.sort_by(f64::total_cmp);
         out.push(format!(
             "{name}: modal/undamped {:.2}× ({:.2}–{:.2}), Rayleigh/undamped {:.2}× ({:.2}–{:.2}); last {:.2} / {:.2} / {:.2} µs/step ({what})",
-            modal[1], modal[0], modal[2], rayleigh[1], rayleigh[0], rayleigh[2],
+            modal[PAIRS / 2], modal[0], modal[PAIRS - 1], rayleigh[PAIRS / 2], rayleigh[0], rayleigh[PAIRS - 1],
             1e6 * last.0, 1e6 * last.1, 1e6 * last.2
         ));
     }
@@ -208,7 +211,7 @@ fn damped_note() -> String {
 }
 
 /// The probe-cost benchmark note: stepping time of the reduced run-up with the bench's 5 probes
-/// recorded at every step and with one sample per run, 3 interleaved pairs.
+/// recorded at every step and with one sample per run, 5 interleaved pairs.
 fn probes_note() -> String {
     let load0 = crate::fe::examples::load_average();
     let (sys, k) = match paper_system_10mm() {
@@ -235,7 +238,7 @@ fn probes_note() -> String {
     without.every = steps;
     let mut shares = Vec::new();
     let mut last = (0.0, 0.0);
-    for _ in 0..3 {
+    for _ in 0..PAIRS {
         let (a, b) = match (run(&with), run(&without)) {
             (Ok(a), Ok(b)) => (a.0, b.0),
             (Err(e), _) | (_, Err(e)) => return format!("error: {e}"),
@@ -246,7 +249,7 @@ fn probes_note() -> String {
     shares.sort_by(f64::total_cmp);
     format!(
         "{steps} steps; probes' share of the stepping {:.1} % (median; {:.1}–{:.1} %); last pair {:.3} s with, {:.3} s without ({:.3} / {:.3} µs/step); load {load0} → {}",
-        100.0 * shares[1], 100.0 * shares[0], 100.0 * shares[2], last.0, last.1,
+        100.0 * shares[PAIRS / 2], 100.0 * shares[0], 100.0 * shares[PAIRS - 1], last.0, last.1,
         1e6 * last.0 / steps as f64, 1e6 * last.1 / steps as f64,
         crate::fe::examples::load_average()
     )
@@ -285,13 +288,13 @@ pub fn bench_cases() -> Vec<crate::bench::Case> {
     vec![
         Case {
             name: "dyn3d-probes-reduced",
-            what: "the reduced paper run-up's first 2 s (1000→3800 rpm, the paper's step) with its 5 probes at every step against one sample per run: the probes' share of the stepping, the middle value of 3 interleaved pairs (issue 19: ≤ 10 %)",
+            what: "the reduced paper run-up's first 2 s (1000→3800 rpm, the paper's step) with its 5 probes at every step against one sample per run: the probes' share of the stepping, the middle value of 5 interleaved pairs (issue 19: ≤ 10 %)",
             target: None,
             run: Box::new(probes_note),
         },
         Case {
             name: "dyn3d-damped-full",
-            what: "full-model step with modal damping (ζ = 0.02 on the modes below 1/(10Δt), low-rank) and with Rayleigh damping (banded) against the undamped step: paper gearbox at 10 and 1.25 mm elements (156, 1164 DOFs) and the two-stage train (2 meshes), 0.05 s of run-up at the paper's step, the middle of 3 interleaved per-step ratios (issue 19: ≤ 1.3×)",
+            what: "full-model step with modal damping (ζ = 0.02 on the modes below 1/(10Δt), low-rank) and with Rayleigh damping (banded) against the undamped step: paper gearbox at 10 and 1.25 mm elements (156, 1164 DOFs) and the two-stage train (2 meshes), 0.05 s of run-up at the paper's step, the middle of 5 interleaved per-step ratios (issue 19: ≤ 1.3×)",
             target: None,
             run: Box::new(damped_note),
         },

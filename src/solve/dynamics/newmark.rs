@@ -480,7 +480,6 @@ fn step_loop(
                     &rec.taps, meshes, &steps, space, &x, &v, &acc, vals, rec.plain,
                 );
             }
-            rec.speed.push(w);
         }
         if step & POLL_MASK == 0 {
             audit.check(space, meshes, &steps, &x, &v);
@@ -491,6 +490,11 @@ fn step_loop(
         }
     }
     let stepping = t_loop.elapsed().as_secs_f64();
+    // The input speed at the samples is a function of time alone (`SpeedClock::at` does not
+    // depend on the times asked before): evaluated after the run, the same values as in it.
+    let mut clock = SpeedClock::new(plan.sweep);
+    rec.speed
+        .extend((1..=recordings).map(|k| clock.at((k * every) as f64 * dt).1));
     let energy = audit.finish(space, meshes, &steps, &x, &v, taken);
     if taken == n_steps && n_steps & POLL_MASK != 0 {
         control.report(WHAT, n_steps as u64, n_steps as u64);

@@ -538,6 +538,48 @@ pub(crate) fn record(
     rec: &mut [Vec<f64>],
     plain: bool,
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if !plain && std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: `record_avx` only needs AVX, which the CPU has (checked just above).
+        unsafe { record_avx(taps, meshes, steps, space, x, v, a, rec) };
+        return;
+    }
+    record_body(taps, meshes, steps, space, x, v, a, rec, plain);
+}
+
+/// [`record`] compiled for AVX: the same operations in the same order (Rust contracts no
+/// multiply-add), so the same numbers, four lanes per instruction in the functionals instead of
+/// two.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[allow(clippy::too_many_arguments)]
+fn record_avx(
+    taps: &[Tap],
+    meshes: &[MeshRt],
+    steps: &[MeshStep],
+    space: &Space,
+    x: &[f64],
+    v: &[f64],
+    a: &[f64],
+    rec: &mut [Vec<f64>],
+) {
+    record_body(taps, meshes, steps, space, x, v, a, rec, false);
+}
+
+/// The body of [`record`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn record_body(
+    taps: &[Tap],
+    meshes: &[MeshRt],
+    steps: &[MeshStep],
+    space: &Space,
+    x: &[f64],
+    v: &[f64],
+    a: &[f64],
+    rec: &mut [Vec<f64>],
+    plain: bool,
+) {
     // `plain`: the serial sums of the functionals (test builds' cross-check of the kernels).
     #[inline(always)]
     fn ap(plain: bool, l: &[(usize, f64)], x: &[f64]) -> f64 {

@@ -183,3 +183,36 @@ fn probe_kernels_record_the_plain_values() {
         "the mesh force is no functional"
     );
 }
+
+/// The input speed at the samples, now evaluated after the run from the clock (issue 19: derived
+/// probes out of the loop), against the run-up's closed form ω(t) = ω₀ + (ω₁ − ω₀)·t/T at the
+/// sample times k·every·Δt: a linear profile, so one rounding of each formula apart, 1e-14
+/// relative; and recording every 3rd step gives every 3rd sample of the run recording every step,
+/// bit for bit (the same steps, the same arithmetic).
+#[test]
+fn speed_samples_after_the_run_follow_the_clock() {
+    let sys = paper_gearbox_system();
+    let (from, to, duration) = (1000.0 * RPM, 3000.0 * RPM, 0.01);
+    let sweep = SpeedProfile::Runup { from, to, duration };
+    let mut params = paper_params(Reduction::Cutoff(20_000.0));
+    params.probes = motion_probes(&sys);
+    let all = run(&sys, &sweep, &params, false);
+    params.every = 3;
+    let third = run(&sys, &sweep, &params, false);
+    let dt = all.run.step;
+    assert_eq!(all.speed.len(), all.run.steps + 1);
+    for (k, w) in all.speed.iter().enumerate() {
+        let t = k as f64 * dt;
+        let want = from + (to - from) * t / duration;
+        assert!((w - want).abs() <= 1e-14 * to, "sample {k}: {w} vs {want}");
+    }
+    assert_eq!(third.speed.len(), all.run.steps / 3 + 1);
+    for (k, w) in third.speed.iter().enumerate() {
+        assert_eq!(*w, all.speed[3 * k], "sample {k}");
+    }
+    for (a, b) in all.probes.iter().zip(&third.probes) {
+        for (k, v) in b.values.iter().enumerate() {
+            assert_eq!(*v, a.values[3 * k], "{} sample {k}", a.name);
+        }
+    }
+}
