@@ -77,102 +77,24 @@ pub(crate) fn rows_t_mul2(
     }
 }
 
-/// y ← y − Z w for Z stored by rows (`zr` is n×m row-major, row i holding the m values of
-/// coordinate i): each row with four partial sums over its m values (lane l takes the values
-/// l, l + 4, …), combined pairwise at the end. [`rows_mul_sub_avx`] gives the same numbers.
+/// y ← y − Σⱼ wⱼ zⱼ, four vectors per pass over y (each yᵢ loaded and stored once per four).
 #[inline(always)]
-pub(crate) fn rows_mul_sub(zr: &[f64], m: usize, w: &[f64], y: &mut [f64]) {
-    if m == 0 {
-        return;
-    }
-    let n = y.len().min(zr.len() / m);
-    for (yi, row) in y[..n].iter_mut().zip(zr.chunks_exact(m)) {
-        *yi -= fold4(row_sums(row, w, [0.0; 4]));
-    }
-}
-
-/// A row's four partial sums of Σ zⱼwⱼ: lane l adds the values l, l + 4, … of the whole chunks
-/// of four, then value `full + l` of the remainder.
-#[inline(always)]
-fn row_sums(row: &[f64], w: &[f64], mut acc: [f64; 4]) -> [f64; 4] {
-    let m = row.len();
-    let full = m / 4 * 4;
-    for (rc, wc) in row[..full].chunks_exact(4).zip(w[..full].chunks_exact(4)) {
-        for l in 0..4 {
-            acc[l] += rc[l] * wc[l];
-        }
-    }
-    for (l, (&z, &wl)) in row[full..].iter().zip(&w[full..m]).enumerate() {
-        acc[l] += z * wl;
-    }
-    acc
-}
-
-/// Four partial sums added pairwise.
-#[inline(always)]
-fn fold4(a: [f64; 4]) -> f64 {
-    (a[0] + a[2]) + (a[1] + a[3])
-}
-
-/// [`rows_mul_sub`] with AVX registers: four rows at a time, one register of four lanes per row,
-/// the same multiplications and additions in the same order (no fused multiply-add), so the
-/// same numbers.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
-pub(crate) fn rows_mul_sub_avx(zr: &[f64], m: usize, w: &[f64], y: &mut [f64]) {
-    use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd,
-    };
-    if m == 0 {
-        return;
-    }
-    let n = y.len().min(zr.len() / m);
-    let w = &w[..m];
-    let full = m / 4 * 4;
-    let blocks = n / 4;
-    let tail = |row: &[f64], v: __m256d| -> f64 {
-        let mut a = [0.0f64; 4];
-        // SAFETY: `a` holds four f64.
-        unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
-        for (l, (&z, &wl)) in row[full..].iter().zip(&w[full..]).enumerate() {
-            a[l] += z * wl;
-        }
-        fold4(a)
-    };
-    for k in 0..blocks {
-        let rows = &zr[4 * k * m..4 * (k + 1) * m];
-        let (r0, rest) = rows.split_at(m);
-        let (r1, rest) = rest.split_at(m);
-        let (r2, r3) = rest.split_at(m);
-        let (mut a0, mut a1, mut a2, mut a3) = (
-            _mm256_setzero_pd(),
-            _mm256_setzero_pd(),
-            _mm256_setzero_pd(),
-            _mm256_setzero_pd(),
+pub(crate) fn sub_combination(y: &mut [f64], z: &[Vec<f64>], w: &[f64]) {
+    let mut zs = z.chunks_exact(4);
+    let mut ws = w.chunks_exact(4);
+    for (zc, wc) in (&mut zs).zip(&mut ws) {
+        let (z0, z1, z2, z3) = (
+            &zc[0][..y.len()],
+            &zc[1][..y.len()],
+            &zc[2][..y.len()],
+            &zc[3][..y.len()],
         );
-        let mut o = 0;
-        while o < full {
-            // SAFETY: o + 4 ≤ full ≤ m, the length of w and of each row.
-            unsafe {
-                let wc = _mm256_loadu_pd(w.as_ptr().add(o));
-                a0 = _mm256_add_pd(a0, _mm256_mul_pd(_mm256_loadu_pd(r0.as_ptr().add(o)), wc));
-                a1 = _mm256_add_pd(a1, _mm256_mul_pd(_mm256_loadu_pd(r1.as_ptr().add(o)), wc));
-                a2 = _mm256_add_pd(a2, _mm256_mul_pd(_mm256_loadu_pd(r2.as_ptr().add(o)), wc));
-                a3 = _mm256_add_pd(a3, _mm256_mul_pd(_mm256_loadu_pd(r3.as_ptr().add(o)), wc));
-            }
-            o += 4;
+        for i in 0..y.len() {
+            y[i] -= (wc[0] * z0[i] + wc[1] * z1[i]) + (wc[2] * z2[i] + wc[3] * z3[i]);
         }
-        let i = 4 * k;
-        y[i] -= tail(r0, a0);
-        y[i + 1] -= tail(r1, a1);
-        y[i + 2] -= tail(r2, a2);
-        y[i + 3] -= tail(r3, a3);
     }
-    for (yi, row) in y[4 * blocks..n]
-        .iter_mut()
-        .zip(zr[4 * blocks * m..].chunks_exact(m))
-    {
-        *yi -= fold4(row_sums(row, w, [0.0; 4]));
+    for (zj, &wj) in zs.remainder().iter().zip(ws.remainder()) {
+        y.iter_mut().zip(zj).for_each(|(yi, zi)| *yi -= wj * zi);
     }
 }
 
@@ -236,6 +158,21 @@ mod tests {
             let serial: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
             let scale: f64 = a.iter().zip(&b).map(|(x, y)| (x * y).abs()).sum::<f64>() + 1e-300;
             assert!((dot(&a, &b) - serial).abs() <= 1e-14 * scale, "n = {n}");
+            for m in [1usize, 3, 4, 5, 9] {
+                let z: Vec<Vec<f64>> = (0..m).map(|j| values(n, 10 + j as u64)).collect();
+                let w = values(m, 99);
+                let mut y = values(n, 4);
+                let mut r = y.clone();
+                sub_combination(&mut y, &z, &w);
+                for (zj, wj) in z.iter().zip(&w) {
+                    r.iter_mut().zip(zj).for_each(|(ri, zi)| *ri -= wj * zi);
+                }
+                // m ≤ 9 terms of size ≤ 0.25 each: 1e-15 absolute is a few roundings.
+                assert!(
+                    y.iter().zip(&r).all(|(a, b)| (a - b).abs() < 1e-15),
+                    "n = {n}, m = {m}"
+                );
+            }
         }
         for n in [0usize, 3, 4, 5, 32, 157] {
             let x = values(2 * n + 1, 20);
@@ -263,40 +200,6 @@ mod tests {
                     "n = {n}, m = {m}"
                 );
             }
-        }
-        for (n, m) in [
-            (0usize, 3usize),
-            (3, 1),
-            (5, 5),
-            (7, 30),
-            (157, 30),
-            (9, 0),
-            (10, 7),
-        ] {
-            let cols: Vec<Vec<f64>> = (0..m).map(|j| values(n, 50 + j as u64)).collect();
-            let zr: Vec<f64> = (0..n * m).map(|k| cols[k % m][k / m]).collect();
-            let w = values(m, 60);
-            let mut y = values(n, 61);
-            let mut r = y.clone();
-            #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx") {
-                let mut ya = y.clone();
-                // SAFETY: the CPU has AVX (checked just above).
-                unsafe { rows_mul_sub_avx(&zr, m, &w, &mut ya) };
-                let mut ys = y.clone();
-                rows_mul_sub(&zr, m, &w, &mut ys);
-                // The same operations in the same order: the same bits.
-                assert_eq!(ya, ys, "n = {n}, m = {m}");
-            }
-            rows_mul_sub(&zr, m, &w, &mut y);
-            for (zj, wj) in cols.iter().zip(&w) {
-                r.iter_mut().zip(zj).for_each(|(ri, zi)| *ri -= wj * zi);
-            }
-            // m ≤ 30 terms of size ≤ 0.25: 1e-14 absolute is a few tens of roundings.
-            assert!(
-                y.iter().zip(&r).all(|(a, b)| (a - b).abs() < 1e-14),
-                "n = {n}, m = {m}"
-            );
         }
         let a = values(9, 5);
         let mut x = values(3, 6);

@@ -34,8 +34,6 @@ pub struct Skyline {
     col_start: Vec<usize>,
     /// 1 / D_i = 1 / L_ii².
     inv_d: Vec<f64>,
-    /// L_ii.
-    diag: Vec<f64>,
 }
 
 impl Skyline {
@@ -85,7 +83,6 @@ impl Skyline {
             unit_cols: Vec::new(),
             col_start: Vec::new(),
             inv_d: Vec::new(),
-            diag: Vec::new(),
         };
         for (i, di) in diag.iter().enumerate() {
             let fi = sky.first[i];
@@ -142,7 +139,6 @@ impl Skyline {
             }
         }
         self.inv_d = self.inv_diag.iter().map(|v| v * v).collect();
-        self.diag = self.inv_diag.iter().map(|v| 1.0 / v).collect();
         self.unit_rows = rows;
         self.unit_cols = cols;
         self.col_start = col_start;
@@ -154,55 +150,6 @@ impl Skyline {
     // Out of line: inlined into the 3D step loop it made the loop 10–20 % slower.
     #[inline(never)]
     pub fn solve_in_place(&self, b: &mut [f64]) {
-        self.forward(b);
-        for (y, d) in b.iter_mut().zip(&self.inv_d) {
-            *y *= d;
-        }
-        self.backward(b);
-    }
-
-    /// The first half of the symmetric solve, b ← R⁻¹b with A = R Rᵀ (R = L, the Cholesky
-    /// factor): the unit forward substitution, then 1/L_ii (THEORY.md §E.1, "Modal damping in
-    /// the step": the low-rank correction works between the halves).
-    #[inline(never)]
-    pub fn forward_half(&self, b: &mut [f64]) {
-        self.forward(b);
-        for (y, d) in b.iter_mut().zip(&self.inv_diag) {
-            *y *= d;
-        }
-    }
-
-    /// The second half, b ← R⁻ᵀb: 1/L_ii, then the unit backward substitution.
-    #[inline(never)]
-    pub fn backward_half(&self, b: &mut [f64]) {
-        for (y, d) in b.iter_mut().zip(&self.inv_diag) {
-            *y *= d;
-        }
-        self.backward(b);
-    }
-
-    /// out ← Rᵀv = diag(L)·(Uᵀv): each row i of the unit factor adds vᵢ times itself to the
-    /// columns it covers (contiguous axpys, no dependency between rows, no reduction).
-    #[inline(never)]
-    pub fn upper_mul(&self, v: &[f64], out: &mut [f64]) {
-        let n = self.n;
-        out[..n].copy_from_slice(&v[..n]);
-        for i in 1..n {
-            let fi = self.first[i];
-            let row = &self.unit_rows[self.start[i]..self.start[i + 1]];
-            let vi = v[i];
-            for (o, l) in out[fi..i].iter_mut().zip(row) {
-                *o += l * vi;
-            }
-        }
-        for (o, d) in out[..n].iter_mut().zip(&self.diag) {
-            *o *= d;
-        }
-    }
-
-    /// Unit forward substitution b ← U⁻¹b.
-    #[inline(always)]
-    fn forward(&self, b: &mut [f64]) {
         let n = self.n;
         // Forward, two columns at a time: y_{j+1} is finished by one multiply-add from y_j, then
         // both columns update the rows below together (half the store-to-load chain).
@@ -236,12 +183,9 @@ impl Skyline {
                 *y -= l * yj;
             }
         }
-    }
-
-    /// Unit backward substitution b ← U⁻ᵀb.
-    #[inline(always)]
-    fn backward(&self, b: &mut [f64]) {
-        let n = self.n;
+        for (y, d) in b.iter_mut().zip(&self.inv_d) {
+            *y *= d;
+        }
         // Backward, two rows at a time (the same pairing on the rows of the unit factor).
         let mut i = n;
         while i >= 2 {

@@ -193,8 +193,7 @@ pub(crate) struct ReducedOps {
 
 /// Modal damping C_m = U D Uᵀ (U = MΦ) of the full model, and its Woodbury solve data:
 /// A = A_b + a1·U D Uᵀ, A⁻¹r = y_b − Z P (Uᵀy_b) with y_b = A_b⁻¹r, Z = A_b⁻¹U and
-/// P = ((a1 D)⁻¹ + UᵀZ)⁻¹; the step works between the halves of A_b = R Rᵀ with
-/// Ẑ = R⁻¹U (THEORY.md §E.1, "Modal damping in the step").
+/// P = ((a1 D)⁻¹ + UᵀZ)⁻¹.
 #[derive(Clone, Debug)]
 pub(crate) struct LowRank {
     /// U = MΦ, one vector per damped mode.
@@ -205,45 +204,44 @@ pub(crate) struct LowRank {
     pub z: Vec<Vec<f64>>,
     /// P, r×r row-major.
     pub p: Vec<f64>,
-    /// Ẑ = R⁻¹U by rows (n×r row-major: row i holds the r values of coordinate i): the only
-    /// n×r array the step reads (twice, one pass after the other).
-    pub zh_rows: Vec<f64>,
+    /// U by rows (n×r row-major: row i holds the r values of DOF i), for the step's products.
+    pub u_rows: Vec<f64>,
     /// P column-major, for the step's column sweeps.
     pub p_cols: Vec<f64>,
     /// −S = −UᵀZ, column-major (r×r): the Woodbury data of the damping force's own solve.
     pub s_cols: Vec<f64>,
-    /// 0: the step between the factor's halves with the lane kernels; 1: the plain two-pass
-    /// form ([`Space::residual`] then [`Space::solve`], serial sums); 2: the fused algebra after
-    /// the whole solve, with serial sums (test builds set 1 and 2 to cross-check the kernels
-    /// and the algebra).
+    /// 0: the fused step with the lane kernels; 1: the plain two-pass form ([`Space::residual`]
+    /// then [`Space::solve`], serial sums); 2: the fused algebra with serial sums (test builds
+    /// set 1 and 2 to cross-check the kernels and the algebra).
     pub plain: u8,
 }
 
 impl LowRank {
-    /// The step's correction between the factor's halves (see [`Space::step_solve`]): from
-    /// y = ρ = R⁻¹r_b and rv = Rᵀṽ, leaves y = ρ − Ẑ (t + P (Ẑᵀρ − S t)) and t = D Ẑᵀrv = D Uᵀṽ
-    /// in `scratch[..m]`.
-    fn correct(&self, rv: &[f64], y: &mut [f64], scratch: &mut [f64]) {
+    /// The fused step's correction (see [`Space::step_solve`]): from y = y_b and ṽ, leaves
+    /// y = y_b − Z (t + P (Uᵀy_b − S t)) and t = D Uᵀṽ in `scratch[..m]`.
+    fn correct(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
+        if self.plain == 2 {
+            self.correct_serial(v, y, scratch);
+            return;
+        }
         #[cfg(target_arch = "x86_64")]
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: `correct_avx` only needs AVX, which the CPU has (checked just above).
-            unsafe { self.correct_avx(rv, y, scratch) };
+            unsafe { self.correct_avx(v, y, scratch) };
             return;
         }
-        self.correct_lanes(rv, y, scratch);
+        self.correct_lanes(v, y, scratch);
     }
 
     /// [`LowRank::correct`] compiled for AVX: the same operations in the same order (no fused
     /// multiply-add), so the same numbers, four lanes per instruction instead of two.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx")]
-    fn correct_avx(&self, rv: &[f64], y: &mut [f64], scratch: &mut [f64]) {
-        self.correct_lanes(rv, y, scratch);
+    fn correct_avx(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
+        self.correct_lanes(v, y, scratch);
     }
 
-    /// The fused correction after the whole solve, with one serial sum per product (the
-    /// reference of the kernels): from y = y_b and ṽ, leaves y = y_b − Z (t + P (Uᵀy_b − S t))
-    /// and t = D Uᵀṽ in `scratch[..m]`.
+    /// [`LowRank::correct`] with one serial sum per product (the reference of the kernels).
     fn correct_serial(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
         let m = self.u.len();
         let (t, rest) = scratch.split_at_mut(m);
@@ -270,24 +268,17 @@ impl LowRank {
 
     /// The body of [`LowRank::correct`].
     #[inline(always)]
-    fn correct_lanes(&self, rv: &[f64], y: &mut [f64], scratch: &mut [f64]) {
+    fn correct_lanes(&self, v: &[f64], y: &mut [f64], scratch: &mut [f64]) {
         let m = self.u.len();
         let (t, rest) = scratch.split_at_mut(m);
         let (c, rest) = rest.split_at_mut(m);
         let w = &mut rest[..m];
-        // Ẑᵀ(Rᵀṽ) = Uᵀṽ and Ẑᵀρ in one pass over Ẑ, Ẑw subtracted in a second one.
-        lanes::rows_t_mul2(&self.zh_rows, m, rv, y, t, c);
+        lanes::rows_t_mul2(&self.u_rows, m, v, y, t, c);
         t.iter_mut().zip(&self.d).for_each(|(tj, d)| *tj *= d);
         lanes::add_columns(c, &self.s_cols, t);
         w.copy_from_slice(t);
         lanes::add_columns(w, &self.p_cols, c);
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx") {
-            // SAFETY: `rows_mul_sub_avx` only needs AVX, which the CPU has (checked just above).
-            unsafe { lanes::rows_mul_sub_avx(&self.zh_rows, m, w, y) };
-            return;
-        }
-        lanes::rows_mul_sub(&self.zh_rows, m, w, y);
+        lanes::sub_combination(y, &self.z, w);
     }
 }
 
@@ -343,10 +334,9 @@ impl Space {
     /// [`Space::residual`] (for the energy audit).
     ///
     /// With modal damping C_m = U D Uᵀ the fused form (THEORY.md §E.1, "Modal damping in the
-    /// step") solves without the modal term on the right and corrects once, between the halves
-    /// of A_b = R Rᵀ: ρ = R⁻¹r_b, t = D Ẑᵀ(Rᵀṽ) = D Uᵀṽ, y = R⁻ᵀ(ρ − Ẑ (t + P (Ẑᵀρ − S t)))
-    /// with Ẑ = R⁻¹U and S = ẐᵀẐ = UᵀZ — two passes over the one n×r array Ẑ (the second from
-    /// the cache), where the form after the whole solve reads U and Z.
+    /// step") solves without the modal term on the right and corrects once:
+    /// y_b = A_b⁻¹ r_b, t = D Uᵀṽ, y = y_b − Z (t + P (Uᵀy_b − S t)) with S = UᵀZ — one pass over
+    /// U (two products at once) and one over Z, where the plain form makes three over U.
     #[inline(never)]
     pub(crate) fn step_solve(
         &self,
@@ -371,16 +361,8 @@ impl Space {
             return;
         }
         self.op.residual(s, &self.force, x, v, y, cv);
-        if lr.plain == 2 {
-            self.solver.solve_in_place(y);
-            lr.correct_serial(v, y, scratch);
-            return;
-        }
-        self.solver.forward_half(y);
-        let (small, rv) = scratch.split_at_mut(3 * m);
-        self.solver.upper_mul(v, rv);
-        lr.correct(rv, y, small);
-        self.solver.backward_half(y);
+        self.solver.solve_in_place(y);
+        lr.correct(v, y, scratch);
     }
 
     /// y ← A⁻¹y with the modal-damping Woodbury correction (scratch: 2 values per damped mode).
@@ -437,14 +419,14 @@ impl Space {
         }
     }
 
-    /// Scratch length needed by [`Space::residual`], [`Space::step_solve`] and [`Space::solve`].
+    /// Scratch length needed by [`Space::residual`] and [`Space::solve`].
     pub(crate) fn scratch_len(&self) -> usize {
         let dense = if self.dense_inverse.is_some() {
             self.n
         } else {
             0
         };
-        dense.max(self.lowrank.as_ref().map_or(0, |l| 3 * l.u.len() + self.n))
+        dense.max(self.lowrank.as_ref().map_or(0, |l| 3 * l.u.len()))
     }
 
     /// Keep the explicit inverse of A for small dense spaces (a reduced basis): the solve becomes
@@ -498,18 +480,9 @@ impl Space {
         #[cfg(not(test))]
         let plain = 0;
         let n = self.n;
-        // Ẑ = R⁻¹U, the first half of the solve applied to each column.
-        let zh: Vec<Vec<f64>> = u
-            .iter()
-            .map(|ui| {
-                let mut zi = ui.clone();
-                self.solver.forward_half(&mut zi);
-                zi
-            })
-            .collect();
-        let zh_rows = (0..n * m).map(|k| zh[k % m][k / m]).collect();
+        let u_rows = (0..n * m).map(|k| u[k % m][k / m]).collect();
         self.lowrank = Some(LowRank {
-            zh_rows,
+            u_rows,
             u,
             d,
             z,

@@ -357,34 +357,6 @@ fn skyline_solve_equals_dense_solve_on_an_irregular_profile() {
         .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
     let scale = want.iter().fold(0.0f64, |m, q| m.max(q.abs()));
     assert!(err < 1e-12 * scale, "{err:e}");
-    // The two halves of the solve (A = R Rᵀ, THEORY.md §E.1 "Modal damping in the step") give
-    // the same solution, and Rᵀv squared is the dense quadratic form vᵀAv; R⁻¹(A v) = Rᵀv.
-    // Same algebra, roundoff only: 1e-12 relative as above.
-    let mut h = b.clone();
-    sky.forward_half(&mut h);
-    sky.backward_half(&mut h);
-    let err_h = h
-        .iter()
-        .zip(&want)
-        .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
-    assert!(err_h < 1e-12 * scale, "{err_h:e}");
-    let mut rt = vec![0.0; n];
-    sky.upper_mul(&b, &mut rt);
-    let quad: f64 = (0..n)
-        .map(|i| b[i] * (0..n).map(|j| dense[(i, j)] * b[j]).sum::<f64>())
-        .sum();
-    let norm2: f64 = rt.iter().map(|v| v * v).sum();
-    assert!((norm2 - quad).abs() < 1e-12 * quad, "{norm2} vs {quad}");
-    let mut av: Vec<f64> = (0..n)
-        .map(|i| (0..n).map(|j| dense[(i, j)] * b[j]).sum())
-        .collect();
-    sky.forward_half(&mut av);
-    let rscale = rt.iter().fold(0.0f64, |m, q| m.max(q.abs()));
-    let err_r = av
-        .iter()
-        .zip(&rt)
-        .fold(0.0f64, |m, (p, q)| m.max((p - q).abs()));
-    assert!(err_r < 1e-12 * rscale, "{err_r:e}");
     // Not positive definite: refused.
     let bad = crate::fe::sparse::from_triplets(
         2,
