@@ -410,6 +410,15 @@ impl Space {
             }
     }
 
+    /// True when the space has a damping matrix C (sparse or dense reduced), besides the modal
+    /// low-rank term: C v is then not identically zero.
+    pub(crate) fn has_damping_matrix(&self) -> bool {
+        match &self.reduced {
+            Some(r) => r.c.is_some(),
+            None => self.op.damped,
+        }
+    }
+
     /// Scratch length needed by [`Space::residual`] and [`Space::solve`].
     pub(crate) fn scratch_len(&self) -> usize {
         let dense = if self.dense_inverse.is_some() {
