@@ -8,12 +8,17 @@
 //! - [`krylov_modes`]: shift-invert thick-restart block Lanczos (docs/THEORY.md §G.1). The
 //!   operator OP = (K − σM)⁻¹M (σ = −(2π·1 Hz)², so K − σM is positive definite even with rigid
 //!   modes) is applied with one sparse Cholesky factorisation; the basis is M-orthonormal (full
-//!   reorthogonalisation) and bounded by 2·count + 24 vectors; Rayleigh–Ritz on the
+//!   reorthogonalisation) and bounded by 2·count + 48 vectors; Rayleigh–Ritz on the
 //!   shift-inverted operator, T = Qᵀ M OP Q with Ritz values θ = 1/(λ − σ), and thick restarts
 //!   from the best Ritz vectors. (Projecting K itself loses the low end to round-off: stiff
 //!   brake penalties put λ_max near 1e20.) The block of 6 start vectors resolves repeated
-//!   eigenvalues (the x/y bending pairs of round shafts). A Ritz pair is accepted when
-//!   ‖OP φ − θ φ‖_M ≤ max(tol·θ, floor), the floor being the round-off of the solves.
+//!   eigenvalues (the x/y bending pairs of round shafts). T grows with the basis, and
+//!   convergence is tested after every block (or every few blocks when the Rayleigh–Ritz step
+//!   costs more than a block) from the residual block F = (I − QQᵀM)·OP·Q_last: a Ritz pair
+//!   (θ, Qu) has the residual F·u_last, so the solve stops as soon as the wanted pairs meet
+//!   ‖OP φ − θ φ‖_M ≤ max(tol·θ, floor), the floor being the round-off of the solves, and the
+//!   explicit residuals confirm it. The work therefore grows with the Krylov dimension the
+//!   wanted modes need, block by block, instead of by whole restart cycles.
 //!
 //! Both diagonalise their small dense problem with the implicit QR algorithm, not faer's
 //! default divide and conquer (see `symmetric_eigen`).
@@ -133,19 +138,60 @@ fn cols(a: &Mat<f64>, p: usize) -> faer::MatRef<'_, f64> {
     a.as_ref().subcols(0, p)
 }
 
+/// `v −= Q[lo..hi] (MQ[lo..hi])ᵀ v`: one classical Gram–Schmidt pass in the M inner product.
+fn orth_pass(v: &mut [f64], q: &Mat<f64>, mq: &Mat<f64>, lo: usize, hi: usize) {
+    if hi <= lo {
+        return;
+    }
+    let vc = faer::ColRef::from_slice(v);
+    let c = mq.as_ref().subcols(lo, hi - lo).transpose() * vc;
+    let corr = q.as_ref().subcols(lo, hi - lo) * &c;
+    v.iter_mut().zip(corr.iter()).for_each(|(a, b)| *a -= b);
+}
+
+/// A vector waiting to enter the basis: the vector, the basis columns `0..orth_to` it is already
+/// M-orthogonal to, and its M-norm before that orthogonalisation (the deflation reference).
+struct Pending {
+    v: Vec<f64>,
+    orth_to: usize,
+    n0: f64,
+}
+
 /// The `count` lowest eigenpairs by shift-invert thick-restart block Lanczos (module doc and
-/// docs/THEORY.md §G); `tol` bounds each wanted Ritz residual ‖OPφ − θφ‖_M relative to the
-/// largest Ritz value θ₁ = ‖OP‖_M (e.g. 1e-10).
+/// docs/THEORY.md §G); `tol` bounds each wanted Ritz residual ‖OPφ − θφ‖_M relative to θ_j,
+/// with a floor at the round-off of the solves (e.g. 1e-8).
 pub fn krylov_modes(
     k: &SparseColMat<usize, f64>,
     m: &SparseColMat<usize, f64>,
     count: usize,
     tol: f64,
 ) -> Result<EigenPairs, FeError> {
+    krylov_modes_with_stats(k, m, count, tol).map(|(pairs, _)| pairs)
+}
+
+/// The work a [`krylov_modes_with_stats`] solve did (counts, –).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct KrylovStats {
+    /// Applications of OP = (K − σM)⁻¹M, one per basis vector (–).
+    pub solves: usize,
+    /// Thick restarts (–).
+    pub restarts: usize,
+    /// Rayleigh–Ritz convergence checks (–).
+    pub checks: usize,
+}
+
+/// [`krylov_modes`] with the work it did: OP applications, restarts and convergence checks.
+pub fn krylov_modes_with_stats(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    count: usize,
+    tol: f64,
+) -> Result<(EigenPairs, KrylovStats), FeError> {
     let n = k.nrows();
     let count = count.min(n);
+    let mut stats = KrylovStats::default();
     if count == 0 {
-        return Ok(EigenPairs::default());
+        return Ok((EigenPairs::default(), stats));
     }
     let sigma = shift();
     let mut trip = super::sparse::triplets_of(k);
@@ -159,8 +205,8 @@ pub fn krylov_modes(
         FeError::Numeric("K + |σ|M is not positive definite: check masses and stiffnesses".into())
     })?;
     let block = BLOCK.min(n);
-    // basis size bounds (THEORY.md §G): grow to `p_max`, restart keeping `keep` Ritz vectors
-    let p_max = (2 * count + 4 * block).min(n);
+    // basis size bounds (THEORY.md §G.1): grow to `p_max`, restart keeping `keep` Ritz vectors
+    let p_max = (2 * count + 8 * block).min(n);
     let keep = (count + block.max((p_max - count) / 2))
         .min(p_max.saturating_sub(block))
         .max(count);
@@ -168,144 +214,196 @@ pub fn krylov_modes(
     let mut q = Mat::<f64>::zeros(n, cap);
     let mut mq = Mat::<f64>::zeros(n, cap);
     let mut opq = Mat::<f64>::zeros(n, cap);
+    // T = Qᵀ M OP Q as computed (not symmetrised), grown with the basis
+    let mut t = Mat::<f64>::zeros(cap, cap);
     let mut p = 0usize;
-    let mut pending: Vec<Vec<f64>> = (0..block).map(|b| start_vector(n, b as u64 + 1)).collect();
     let mut tmp = vec![0.0; n];
-    let mut fresh = 1000u64;
-    for _cycle in 0..MAX_RESTARTS {
-        // Grow the basis block by block: M-orthonormalise against the basis (classical
-        // Gram–Schmidt, twice), then apply OP = (K − σM)⁻¹M to the accepted block.
-        while p < p_max {
-            if pending.is_empty() {
-                // the Krylov space is exhausted (an invariant subspace): fresh start vectors
-                pending = (0..block)
-                    .map(|b| {
-                        fresh += 1;
-                        start_vector(n, fresh + b as u64)
-                    })
-                    .collect();
+    let mut fresh = 0u64;
+    let new_fresh = |fresh: &mut u64, tmp: &mut Vec<f64>| {
+        *fresh += 1;
+        let v = start_vector(n, *fresh);
+        mul_vec(m, &v, tmp);
+        let n0 = dot(&v, tmp).sqrt();
+        Pending { v, orth_to: 0, n0 }
+    };
+    let mut pending: Vec<Pending> = (0..block)
+        .map(|_| new_fresh(&mut fresh, &mut tmp))
+        .collect();
+    let mut since_check = 0usize;
+    loop {
+        // (1) The pending block enters the basis: M-orthonormalised against the columns it is
+        // not yet orthogonal to, by classical Gram–Schmidt passes until a pass no longer
+        // shrinks the M-norm by more than 1/√2 (Kahan–Parlett); after such a drop the next pass
+        // runs against the whole basis. A vector keeping < 1e-12 of its norm lies in the basis
+        // already and is replaced by a fresh random one (it would bring ghost copies).
+        let first = p;
+        let mut queue: std::collections::VecDeque<Pending> = std::mem::take(&mut pending).into();
+        while let Some(Pending { mut v, orth_to, n0 }) = queue.pop_front() {
+            if p >= cap {
+                break;
             }
-            let first = p;
-            let mut pending_extra: Vec<Vec<f64>> = Vec::new();
-            for mut v in std::mem::take(&mut pending) {
-                if p >= cap {
+            mul_vec(m, &v, &mut tmp);
+            let mut prev = dot(&v, &tmp).sqrt();
+            let mut nv = prev;
+            let mut lo = orth_to.min(first);
+            for _ in 0..4 {
+                orth_pass(&mut v, &q, &mq, lo, p);
+                mul_vec(m, &v, &mut tmp);
+                nv = dot(&v, &tmp).sqrt();
+                if nv.is_nan() || nv >= std::f64::consts::FRAC_1_SQRT_2 * prev || nv <= 1e-12 * n0 {
                     break;
                 }
-                mul_vec(m, &v, &mut tmp);
-                let n0 = dot(&v, &tmp).sqrt();
-                // Gram–Schmidt passes until the M-norm no longer drops by more than 1/√2
-                // (Kahan–Parlett "twice is enough"); a vector that keeps < 1e-12 of its norm lies
-                // in the basis already and is replaced by a fresh one (it would bring ghost copies).
-                let mut prev = n0;
-                let mut nv = n0;
-                for _ in 0..4 {
-                    let vc = faer::ColRef::from_slice(&v);
-                    let c = cols(&mq, p).transpose() * vc;
-                    let corr = cols(&q, p) * &c;
-                    v.iter_mut().zip(corr.iter()).for_each(|(a, b)| *a -= b);
-                    mul_vec(m, &v, &mut tmp);
-                    nv = dot(&v, &tmp).sqrt();
-                    if nv.is_nan()
-                        || nv >= std::f64::consts::FRAC_1_SQRT_2 * prev
-                        || nv <= 1e-12 * n0
-                    {
-                        break;
-                    }
-                    prev = nv;
-                }
-                if !nv.is_finite() || nv <= 1e-12 * n0 {
-                    // in the basis already: a fresh vector keeps the block size (it is
-                    // orthogonalised with the next block)
-                    fresh += 1;
-                    pending_extra.push(start_vector(n, fresh));
-                    continue;
-                }
-                let qc = q.col_as_slice_mut(p);
-                qc.iter_mut().zip(&v).for_each(|(a, b)| *a = b / nv);
-                let mc = mq.col_as_slice_mut(p);
-                mc.iter_mut().zip(&tmp).for_each(|(a, b)| *a = b / nv);
-                p += 1;
+                prev = nv;
+                lo = 0;
             }
-            if p > first {
-                let mut rhs = mq.as_ref().subcols(first, p - first).to_owned();
-                llt.solve_in_place(rhs.as_mut());
-                opq.as_mut().subcols_mut(first, p - first).copy_from(&rhs);
-                pending = (0..p - first)
-                    .map(|j| rhs.col_as_slice(j).to_vec())
-                    .collect();
+            if !nv.is_finite() || nv <= 1e-12 * n0 {
+                queue.push_back(new_fresh(&mut fresh, &mut tmp));
+                continue;
             }
-            pending.extend(pending_extra);
+            let qc = q.col_as_slice_mut(p);
+            qc.iter_mut().zip(&v).for_each(|(a, b)| *a = b / nv);
+            let mc = mq.col_as_slice_mut(p);
+            mc.iter_mut().zip(&tmp).for_each(|(a, b)| *a = b / nv);
+            p += 1;
         }
-        // Rayleigh–Ritz on the shift-inverted operator: T = Qᵀ M OP Q, θ = 1/(λ − σ).
-        let t = cols(&mq, p).transpose() * cols(&opq, p);
+        if p == first {
+            return Err(FeError::Numeric("the Krylov basis could not grow".into()));
+        }
+        // (2) OP = (K − σM)⁻¹M on the new block, and the new rows and columns of T.
+        let mut rhs = mq.as_ref().subcols(first, p - first).to_owned();
+        llt.solve_in_place(rhs.as_mut());
+        stats.solves += p - first;
+        opq.as_mut().subcols_mut(first, p - first).copy_from(&rhs);
+        {
+            let tc = cols(&mq, p).transpose() * opq.as_ref().subcols(first, p - first);
+            t.as_mut()
+                .submatrix_mut(0, first, p, p - first)
+                .copy_from(&tc);
+            if first > 0 {
+                let tr = mq.as_ref().subcols(first, p - first).transpose() * cols(&opq, first);
+                t.as_mut()
+                    .submatrix_mut(first, 0, p - first, first)
+                    .copy_from(&tr);
+            }
+        }
+        // (3) The residual block F = (I − QQᵀM) OP Q_last (two block Gram–Schmidt passes):
+        // OP Q = Q T + F E_lastᵀ, so a Ritz pair (θ, Qu) has the residual F u_last (THEORY.md §G.1).
+        let nb = p - first;
+        let mut f = rhs;
+        let mut n0s = Vec::with_capacity(nb);
+        for j in 0..nb {
+            mul_vec(m, f.col_as_slice(j), &mut tmp);
+            n0s.push(dot(f.col_as_slice(j), &tmp).sqrt());
+        }
+        for _ in 0..2 {
+            let c = cols(&mq, p).transpose() * &f;
+            f -= cols(&q, p) * &c;
+        }
+        let mut mf = Mat::<f64>::zeros(n, nb);
+        for j in 0..nb {
+            mul_vec(m, f.col_as_slice(j), mf.col_as_slice_mut(j));
+        }
+        pending = (0..nb)
+            .map(|j| Pending {
+                v: f.col_as_slice(j).to_vec(),
+                orth_to: p,
+                n0: n0s[j],
+            })
+            .collect();
+        since_check += 1;
+        let full = p >= n;
+        let restart = p + block > p_max && !full;
+        // Rayleigh–Ritz costs O(p³), a block O(n·p·block): check every block while that is
+        // cheaper, else about as often as the growth pays for it (THEORY.md §G.1)
+        let check_every = (p * p).div_ceil(n * block).max(1);
+        if !(p >= count + block || full) || (since_check < check_every && !restart && !full) {
+            continue;
+        }
+        since_check = 0;
+        stats.checks += 1;
+        // (4) Rayleigh–Ritz on the shift-inverted operator: T (symmetrised), θ = 1/(λ − σ).
         let h = Mat::<f64>::from_fn(p, p, |i, j| 0.5 * (t[(i, j)] + t[(j, i)]));
         let (s, u) = symmetric_eigen(h.as_ref())?;
-        // largest θ first (smallest λ)
-        let order: Vec<usize> = (0..p).rev().collect();
-        let theta1 = s[order[0]];
+        let theta1 = s[p - 1];
         if theta1 <= 0.0 {
             return Err(FeError::Numeric(
                 "the mass matrix is not positive definite: every DOF needs mass or inertia".into(),
             ));
         }
-        let nk = keep.min(p);
-        let uk = Mat::<f64>::from_fn(p, nk, |i, j| u[(i, order[j])]);
-        let x = cols(&q, p) * &uk;
-        let opx = cols(&opq, p) * &uk;
-        // The rounding floor of the stored OP images: the antisymmetric part of T (exactly
-        // symmetric in exact arithmetic) measures the error of the solves inside the basis.
         let asym = (0..p)
             .flat_map(|i| (0..i).map(move |j| (i, j)))
             .map(|(i, j)| (0.5 * (t[(i, j)] - t[(j, i)])).powi(2))
             .sum::<f64>()
             .sqrt();
         let floor = (FLOOR_FACTOR * asym).max(FLOOR_REL * theta1);
-        let mut converged = true;
-        for j in 0..count.min(p) {
-            let th = s[order[j]];
-            let r: Vec<f64> = opx
-                .col_as_slice(j)
-                .iter()
-                .zip(x.col_as_slice(j))
-                .map(|(a, b)| a - th * b)
-                .collect();
-            mul_vec(m, &r, &mut tmp);
-            let res = dot(&r, &tmp).max(0.0).sqrt();
-            if th <= 0.0 || res > (tol * th).max(floor) {
-                converged = false;
-                break;
+        let g = mf.transpose() * &f;
+        let want = count.min(p);
+        let estimate_ok = full
+            || (0..want).all(|j| {
+                let col = p - 1 - j;
+                let th = s[col];
+                let ul = Mat::<f64>::from_fn(nb, 1, |i, _| u[(first + i, col)]);
+                let r2 = (ul.transpose() * &g * &ul)[(0, 0)];
+                th > 0.0 && r2.max(0.0).sqrt() <= (tol * th).max(floor)
+            });
+        if estimate_ok {
+            // the explicit residuals confirm the estimate
+            let uw = Mat::<f64>::from_fn(p, want, |i, j| u[(i, p - 1 - j)]);
+            let x = cols(&q, p) * &uw;
+            let opx = cols(&opq, p) * &uw;
+            let mut ok = true;
+            for j in 0..want {
+                let th = s[p - 1 - j];
+                let r: Vec<f64> = opx
+                    .col_as_slice(j)
+                    .iter()
+                    .zip(x.col_as_slice(j))
+                    .map(|(a, b)| a - th * b)
+                    .collect();
+                mul_vec(m, &r, &mut tmp);
+                let res = dot(&r, &tmp).max(0.0).sqrt();
+                if th <= 0.0 || res > (tol * th).max(floor) {
+                    ok = false;
+                    break;
+                }
+            }
+            if ok || full {
+                let mut pairs = EigenPairs::default();
+                for j in 0..want {
+                    pairs.values.push(sigma + 1.0 / s[p - 1 - j]);
+                    pairs.vectors.push(x.col_as_slice(j).to_vec());
+                }
+                return Ok((pairs, stats));
             }
         }
-        if converged || p >= n {
-            let mut pairs = EigenPairs::default();
-            for j in 0..count.min(p) {
-                let th = s[order[j]];
-                pairs.values.push(sigma + 1.0 / th);
-                pairs.vectors.push(x.col_as_slice(j).to_vec());
-            }
-            return Ok(pairs);
+        if !restart {
+            continue;
         }
-        // Thick restart: the pending block (OP of the last block) is first made M-orthogonal to
-        // the whole old basis, so it carries exactly the Krylov residual directions; then the
-        // basis shrinks to the `keep` best Ritz vectors (their OP images follow without solves).
-        for v in pending.iter_mut() {
-            for _ in 0..2 {
-                let vc = faer::ColRef::from_slice(v);
-                let c = cols(&mq, p).transpose() * vc;
-                let corr = cols(&q, p) * &c;
-                v.iter_mut().zip(corr.iter()).for_each(|(a, b)| *a -= b);
-            }
+        // (5) Thick restart: the basis shrinks to the `keep` best Ritz vectors; their OP images
+        // are the same combinations of the stored ones (no solve), T becomes UᵀTU, and the
+        // residual block F, M-orthogonal to the whole old basis, is the next block.
+        stats.restarts += 1;
+        if stats.restarts > MAX_RESTARTS {
+            return Err(FeError::Numeric(format!(
+                "the Krylov eigensolver did not reach the residual tolerance {tol:e} in \
+                 {MAX_RESTARTS} restarts for {count} modes: raise the tolerance or use the dense solver"
+            )));
         }
+        let nk = keep.min(p);
+        let uk = Mat::<f64>::from_fn(p, nk, |i, j| u[(i, p - 1 - j)]);
+        let x = cols(&q, p) * &uk;
+        let opx = cols(&opq, p) * &uk;
         let mx = cols(&mq, p) * &uk;
+        let tk = uk.transpose() * t.as_ref().submatrix(0, 0, p, p) * &uk;
         q.as_mut().subcols_mut(0, nk).copy_from(&x);
         mq.as_mut().subcols_mut(0, nk).copy_from(&mx);
         opq.as_mut().subcols_mut(0, nk).copy_from(&opx);
+        t.as_mut().submatrix_mut(0, 0, nk, nk).copy_from(&tk);
         p = nk;
+        for pd in pending.iter_mut() {
+            pd.orth_to = p;
+        }
     }
-    Err(FeError::Numeric(format!(
-        "the Krylov eigensolver did not reach the residual tolerance {tol:e} (relative to ‖OP‖) \
-         in {MAX_RESTARTS} restarts for {count} modes: raise the tolerance or use the dense solver"
-    )))
 }
 
 /// Block size of the Krylov solver (start vectors): resolves repeated eigenvalues up to this

@@ -514,3 +514,45 @@ fn krylov_matches_dense_frequencies_and_shapes_up_to_80_modes() {
         );
     }
 }
+
+#[test]
+fn krylov_every_count_from_6_to_80_converges_without_a_work_step() {
+    // The paper gearbox at 2.5-mm elements (588 DOF), every count n = 6…80 solved on its own
+    // with the Krylov solver. Reference: one 81-mode solve at tolerance 1e-10, itself checked
+    // by the Sturm count in `krylov_finds_every_mode_up_to_80_on_a_fine_paper_gearbox`.
+    let sys = super::examples::paper_system(2.5e-3).unwrap();
+    let k = crate::solve::modal::lift_rigid(&sys, sys.stiffness_with_mean_mesh());
+    let reference = super::eigen::krylov_modes(&k, &sys.mass, 81, 1e-10).unwrap();
+    let mut previous: Option<(usize, super::eigen::KrylovStats)> = None;
+    let mut worst_f: f64 = 0.0;
+    let mut worst_step: f64 = 0.0;
+    for n in 6..=80 {
+        let (pairs, stats) = super::eigen::krylov_modes_with_stats(&k, &sys.mass, n, 1e-8).unwrap();
+        assert_eq!(pairs.values.len(), n);
+        for (j, (a, b)) in pairs.values.iter().zip(&reference.values).enumerate() {
+            // residual ≤ max(1e-8·θ_j, 1e-12·θ₁) bounds the error in λ by ‖r‖²/gap, far below
+            // 1e-9 relative (the same bound as the tests above)
+            let e = (a / b - 1.0).abs();
+            worst_f = worst_f.max(e);
+            assert!(e < 1e-9, "n = {n}, mode {j}: λ {a} vs {b}");
+        }
+        // p_max = 2·count + 48 vectors hold the basis every count up to 80 of this model needs,
+        // so none restarts (measured: largest OP-application step 1.40×)
+        assert_eq!(stats.restarts, 0, "n = {n}: {stats:?}");
+        if let Some((m, prev)) = previous {
+            // The work is set by the basis size the wanted modes need, checked block by block
+            // (THEORY.md §G.1). The old solver tested only at the end of a restart cycle, so one
+            // more mode could cost a whole extra cycle (1.7–2× the OP applications and more
+            // Gram–Schmidt). Issue 19 asks for ≤ 2× in time between neighbours; the OP
+            // applications (each O(n·p) Gram–Schmidt as well) must stay within 1.5×.
+            let step = stats.solves as f64 / prev.solves as f64;
+            worst_step = worst_step.max(step);
+            assert!(step <= 1.5, "{m} → {n} modes: {prev:?} → {stats:?}");
+        }
+        previous = Some((n, stats));
+    }
+    eprintln!(
+        "worst eigenvalue difference to the 81-mode solve {worst_f:.2e}, largest step in OP \
+         applications between neighbouring counts {worst_step:.2}×"
+    );
+}
