@@ -138,15 +138,26 @@ fn cols(a: &Mat<f64>, p: usize) -> faer::MatRef<'_, f64> {
     a.as_ref().subcols(0, p)
 }
 
+/// `a · b` on one thread. faer's products switch to its thread pool above a size threshold;
+/// on the shared 2-core machine that doubled the CPU time of the Krylov solver from a basis of
+/// about 200 vectors on and made a 3.75× step between 75 and 76 modes (THEORY.md §G.1).
+fn mm(a: faer::MatRef<'_, f64>, b: faer::MatRef<'_, f64>) -> Mat<f64> {
+    let mut c = Mat::<f64>::zeros(a.nrows(), b.ncols());
+    faer::linalg::matmul::matmul(c.as_mut(), faer::Accum::Replace, a, b, 1.0, faer::Par::Seq);
+    c
+}
+
 /// `v −= Q[lo..hi] (MQ[lo..hi])ᵀ v`: one classical Gram–Schmidt pass in the M inner product.
 fn orth_pass(v: &mut [f64], q: &Mat<f64>, mq: &Mat<f64>, lo: usize, hi: usize) {
     if hi <= lo {
         return;
     }
     let vc = faer::ColRef::from_slice(v);
-    let c = mq.as_ref().subcols(lo, hi - lo).transpose() * vc;
-    let corr = q.as_ref().subcols(lo, hi - lo) * &c;
-    v.iter_mut().zip(corr.iter()).for_each(|(a, b)| *a -= b);
+    let c = mm(mq.as_ref().subcols(lo, hi - lo).transpose(), vc.as_mat());
+    let corr = mm(q.as_ref().subcols(lo, hi - lo), c.as_ref());
+    v.iter_mut()
+        .zip(corr.col_as_slice(0))
+        .for_each(|(a, b)| *a -= b);
 }
 
 /// A vector waiting to enter the basis: the vector, the basis columns `0..orth_to` it is already
@@ -275,12 +286,18 @@ pub fn krylov_modes_with_stats(
         stats.solves += p - first;
         opq.as_mut().subcols_mut(first, p - first).copy_from(&rhs);
         {
-            let tc = cols(&mq, p).transpose() * opq.as_ref().subcols(first, p - first);
+            let tc = mm(
+                cols(&mq, p).transpose(),
+                opq.as_ref().subcols(first, p - first),
+            );
             t.as_mut()
                 .submatrix_mut(0, first, p, p - first)
                 .copy_from(&tc);
             if first > 0 {
-                let tr = mq.as_ref().subcols(first, p - first).transpose() * cols(&opq, first);
+                let tr = mm(
+                    mq.as_ref().subcols(first, p - first).transpose(),
+                    cols(&opq, first),
+                );
                 t.as_mut()
                     .submatrix_mut(first, 0, p - first, first)
                     .copy_from(&tr);
@@ -296,8 +313,8 @@ pub fn krylov_modes_with_stats(
             n0s.push(dot(f.col_as_slice(j), &tmp).sqrt());
         }
         for _ in 0..2 {
-            let c = cols(&mq, p).transpose() * &f;
-            f -= cols(&q, p) * &c;
+            let c = mm(cols(&mq, p).transpose(), f.as_ref());
+            f -= mm(cols(&q, p), c.as_ref());
         }
         let mut mf = Mat::<f64>::zeros(n, nb);
         for j in 0..nb {
@@ -336,7 +353,7 @@ pub fn krylov_modes_with_stats(
             .sum::<f64>()
             .sqrt();
         let floor = (FLOOR_FACTOR * asym).max(FLOOR_REL * theta1);
-        let g = mf.transpose() * &f;
+        let g = mm(mf.transpose(), f.as_ref());
         let want = count.min(p);
         let estimate_ok = full
             || (0..want).all(|j| {
@@ -349,8 +366,8 @@ pub fn krylov_modes_with_stats(
         if estimate_ok {
             // the explicit residuals confirm the estimate
             let uw = Mat::<f64>::from_fn(p, want, |i, j| u[(i, p - 1 - j)]);
-            let x = cols(&q, p) * &uw;
-            let opx = cols(&opq, p) * &uw;
+            let x = mm(cols(&q, p), uw.as_ref());
+            let opx = mm(cols(&opq, p), uw.as_ref());
             let mut ok = true;
             for j in 0..want {
                 let th = s[p - 1 - j];
@@ -391,10 +408,13 @@ pub fn krylov_modes_with_stats(
         }
         let nk = keep.min(p);
         let uk = Mat::<f64>::from_fn(p, nk, |i, j| u[(i, p - 1 - j)]);
-        let x = cols(&q, p) * &uk;
-        let opx = cols(&opq, p) * &uk;
-        let mx = cols(&mq, p) * &uk;
-        let tk = uk.transpose() * t.as_ref().submatrix(0, 0, p, p) * &uk;
+        let x = mm(cols(&q, p), uk.as_ref());
+        let opx = mm(cols(&opq, p), uk.as_ref());
+        let mx = mm(cols(&mq, p), uk.as_ref());
+        let tk = mm(
+            mm(uk.transpose(), t.as_ref().submatrix(0, 0, p, p)).as_ref(),
+            uk.as_ref(),
+        );
         q.as_mut().subcols_mut(0, nk).copy_from(&x);
         mq.as_mut().subcols_mut(0, nk).copy_from(&mx);
         opq.as_mut().subcols_mut(0, nk).copy_from(&opx);
