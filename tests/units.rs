@@ -103,7 +103,7 @@ fn with_set(name: &str, text: &str, script: &str) -> String {
     let base = common::scratch(&format!("set-{name}-{}", text.len()));
     let path = base.join("s.rhai");
     std::fs::write(&path, script).unwrap();
-    let mut c = geardyn::script::Context::new(&base.join("out"), &base);
+    let mut c = geardyn::script::Context::new(base.join("out"), &base);
     c.echo_warnings = false;
     let v = match parse_param(name, text) {
         Ok(v) => v,

@@ -306,6 +306,10 @@ fn register_properties(engine: &mut Engine) {
     );
 }
 
+/// A statistic: name, whether it is of the abscissa, doc line, the value (unit of the series
+/// or of x).
+type StatRow = (&'static str, bool, &'static str, fn(&mut Series) -> f64);
+
 /// `s.len()`, `max`, `min`, `mean`, `rms`, `ptp`, `x_at_max`, `x_at_min` (unit of the series or
 /// of x), all over the finite samples; a series with NaN or ±inf samples warns once with their count.
 fn register_statistics(engine: &mut Engine, ctx: &Ctx) {
@@ -317,7 +321,7 @@ fn register_statistics(engine: &mut Engine, ctx: &Ctx) {
         |s: &mut Series| s.len() as INT,
     );
     #[rustfmt::skip]
-    let stats: [(&str, bool, &str, fn(&mut Series) -> f64); 7] = [
+    let stats: [StatRow; 7] = [
         ("max", false, "Largest finite sample (unit of the series); NaN and ±inf samples are skipped, with a warning.", |s| s.max()),
         ("min", false, "Smallest finite sample (unit of the series).", |s| s.min()),
         ("mean", false, "Mean of the finite samples (unit of the series).", |s| s.mean()),

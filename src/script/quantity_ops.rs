@@ -175,8 +175,19 @@ fn measure_with(v: &Dynamic, what: &str, dim: Dim, usual: &str) -> RResult<f64> 
         return Ok(x);
     }
     let shown = crate::quantity::fmt_sig(x);
+    // A number meant in SI (an old script's `0.12` for 120 mm) gets its own fix beside.
+    let factor = unit_q(usual).value;
+    let si = if (factor - 1.0).abs() > 1e-12 {
+        format!(
+            " (or `{}*{usual}` if {shown} was in {})",
+            crate::quantity::fmt_sig(x / factor),
+            dim.unit_text()
+        )
+    } else {
+        String::new()
+    };
     Err(format!(
-        "{name} is {}: write `{shown}*{usual}`",
+        "{name} is {}: write `{shown}*{usual}`{si}",
         with_article(&dim.describe())
     )
     .into())
@@ -273,6 +284,23 @@ pub fn to_si(v: &Dynamic) -> Dynamic {
     v.clone()
 }
 
+/// Register `f` as `name` with a doc line (shown by `geardyn doc`).
+fn documented<A: 'static, const N: usize, const X: bool, R, const F: bool, FUNC>(
+    engine: &mut Engine,
+    name: &str,
+    params: &[&str],
+    doc: &str,
+    f: FUNC,
+) where
+    R: rhai::Variant + Clone,
+    FUNC: rhai::RhaiNativeFunc<A, N, X, R, F> + Send + Sync + 'static,
+{
+    rhai::FuncRegistration::new(name)
+        .with_params_info(params)
+        .with_comments([format!("/// {doc}")])
+        .register_into_engine(engine, f);
+}
+
 /// Register the quantity type and its operators on `engine`.
 pub fn register(engine: &mut Engine) {
     engine.register_type_with_name::<Quantity>("quantity");
@@ -286,11 +314,17 @@ pub fn register(engine: &mut Engine) {
     macro_rules! both_ways {
         ($op:literal, $f:expr) => {{
             let f = $f;
-            engine.register_fn($op, move |a: Quantity, b: Quantity| f(a, b));
-            engine.register_fn($op, move |a: Quantity, b: f64| f(a, plain(b)));
-            engine.register_fn($op, move |a: f64, b: Quantity| f(plain(a), b));
-            engine.register_fn($op, move |a: Quantity, b: INT| f(a, plain(b as f64)));
-            engine.register_fn($op, move |a: INT, b: Quantity| f(plain(a as f64), b));
+            let doc = match $op {
+                "min" => "The smaller of two values of one dimension (quantities or numbers).",
+                "max" => "The larger of two values of one dimension (quantities or numbers).",
+                _ => "Quantity arithmetic and comparison, checking dimensions (docs/DESIGN.md §2).",
+            };
+            let p = ["a: quantity", "b: quantity", "quantity"];
+            documented(engine, $op, &p, doc, move |a: Quantity, b: Quantity| f(a, b));
+            documented(engine, $op, &p, doc, move |a: Quantity, b: f64| f(a, plain(b)));
+            documented(engine, $op, &p, doc, move |a: f64, b: Quantity| f(plain(a), b));
+            documented(engine, $op, &p, doc, move |a: Quantity, b: INT| f(a, plain(b as f64)));
+            documented(engine, $op, &p, doc, move |a: INT, b: Quantity| f(plain(a as f64), b));
         }};
     }
     both_ways!("*", |a: Quantity, b: Quantity| out(a * b));
@@ -328,11 +362,23 @@ pub fn register(engine: &mut Engine) {
         })
     });
     engine.register_fn("**", |a: Quantity, n: INT| out(a.powi(n as i32)));
-    engine.register_fn("abs", |q: Quantity| Quantity {
-        value: q.value.abs(),
-        ..q
-    });
-    engine.register_fn("sqrt", |q: Quantity| q.sqrt().map(out).map_err(err));
+    documented(
+        engine,
+        "abs",
+        &["q: quantity", "quantity"],
+        "Absolute value, in the dimension of q.",
+        |q: Quantity| Quantity {
+            value: q.value.abs(),
+            ..q
+        },
+    );
+    documented(
+        engine,
+        "sqrt",
+        &["q: quantity", "quantity"],
+        "Square root; every exponent of q's dimension must be even (sqrt(4*mm**2) is 2 mm).",
+        |q: Quantity| q.sqrt().map(out).map_err(err),
+    );
     // Plain numbers print with 6 significant digits too (`7000`, not `7000.000000000001`).
     engine.register_fn("to_string", |x: f64| crate::quantity::fmt_sig(x));
     engine.register_fn("to_debug", |x: f64| crate::quantity::fmt_sig(x));
@@ -343,19 +389,26 @@ pub fn register(engine: &mut Engine) {
         ("cos", f64::cos),
         ("tan", f64::tan),
     ] {
-        engine.register_fn(name, move |q: Quantity| -> RResult<f64> {
-            if q.dim == Dim::ANGLE {
-                Ok(f(q.value))
-            } else {
-                Err(format!(
-                    "{name} takes an angle (e.g. 20*deg), got {} ({q})",
-                    q.dim.describe()
-                )
-                .into())
-            }
-        });
+        let doc = format!("{name} of an angle (e.g. {name}(20*deg)), a plain number.");
+        documented(
+            engine,
+            name,
+            &["angle: quantity", "number"],
+            &doc,
+            move |q: Quantity| -> RResult<f64> {
+                if q.dim == Dim::ANGLE {
+                    Ok(f(q.value))
+                } else {
+                    Err(format!(
+                        "{name} takes an angle (e.g. 20*deg), got {} ({q})",
+                        q.dim.describe()
+                    )
+                    .into())
+                }
+            },
+        );
     }
-    engine.register_fn("to_unit", |q: Quantity, u: Quantity| -> RResult<String> {
+    documented(engine, "to_unit", &["x: quantity", "unit: quantity", "string"], "The text of x in the unit `unit` (to_unit(3*mm, um) is \"3000 um\"); the dimensions must agree.", |q: Quantity, u: Quantity| -> RResult<String> {
         if q.dim != u.dim {
             return Err(err(Mismatch {
                 op: "convert",

@@ -28,7 +28,7 @@ use crate::table::PhaseTable;
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum FdfError {
     /// The table has a single torque: a law needs at least two rows.
-    #[error("law \"fdf\": the STE table has one torque ({torque} N·m); the force–deflection law needs rows at 2 or more torques (> 0 N·m, strictly ascending), e.g. pair.ste_table(#{{ torques: [25, 50, 100, 200] }})")]
+    #[error("law \"fdf\": the STE table has one torque ({torque} N·m); the force–deflection law needs rows at 2 or more torques (> 0 N·m, strictly ascending), e.g. pair.ste_table(#{{ torques: [25*Nm, 50*Nm, 100*Nm, 200*Nm] }})")]
     OneTorque {
         /// The single torque (N·m).
         torque: f64,
