@@ -184,7 +184,7 @@ fn table() -> Vec<Case> {
             "`x` must be an array of numbers, got integer",
         ),
         (
-            "constant(1, \"s\")",
+            "constant(1*rpm, \"s\")",
             "`duration` must be a number, got string",
         ),
         (
@@ -230,7 +230,7 @@ fn fixtures(base: &Path, outside: &Path) {
         "let z = param(\"teeth\", 28);\ngear(#{ teeth: z, module: 3*mm, face_width: 20*mm });\n",
     );
     w("loop.rhai", "let x = 0;\nloop { x += 1; }\n");
-    w("budget.rhai", &format!("let p = {GEAR}; let w = gear(#{{ teeth: 56, module: 3*mm, face_width: 20*mm }});\nlet m = oned(mesh(p, w), #{{ inertia1: 0.01, inertia2: 0.01, stiffness: 2e8, torque: 100 }});\nsimulate(m, constant(3000*rpm, 10*s), #{{}});\n"));
+    w("budget.rhai", &format!("let p = {GEAR}; let w = gear(#{{ teeth: 56, module: 3*mm, face_width: 20*mm }});\nlet m = oned(mesh(p, w), #{{ inertia1: 0.01*kg*m**2, inertia2: 0.01*kg*m**2, stiffness: 2e8*N_per_m, torque: 100*Nm }});\nsimulate(m, constant(3000*rpm, 10*s), #{{}});\n"));
     w("syntax.rhai", "let x = ;\n");
     w(
         "escape.rhai",
@@ -248,7 +248,7 @@ fn fixtures(base: &Path, outside: &Path) {
     let _ = fifo;
     // A gearbox description, then one with a misspelt and one with an unknown field.
     let ctx = common::quiet_context(base, base);
-    let gb = format!("let b = gearbox(); b.add(shaft(#{{ name: \"s\", length: 100*mm, diameter: 30*mm }})); b.bearing(\"s\", 0, #{{ radial: 1e8 }}); b.mount({GEAR}, \"s\", 50*mm);\nto_json(b, \"box.json\");\n");
+    let gb = format!("let b = gearbox(); b.add(shaft(#{{ name: \"s\", length: 100*mm, diameter: 30*mm }})); b.bearing(\"s\", 0, #{{ radial: 1e8*N_per_m }}); b.mount({GEAR}, \"s\", 50*mm);\nto_json(b, \"box.json\");\n");
     std::fs::write(base.join("make_box.rhai"), gb).unwrap();
     geardyn::script::run_file(&ctx, &base.join("make_box.rhai")).unwrap();
     let json = std::fs::read_to_string(base.join("box.json")).unwrap();
