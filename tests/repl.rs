@@ -23,17 +23,18 @@ fn text(o: Outcome) -> String {
 fn variables_functions_and_imports_persist_across_inputs() {
     let mut s = session("persist");
     assert_eq!(s.handle("let width = 26 * mm;"), Outcome::Nothing);
-    assert_eq!(text(s.handle("width / mm")), "26.0");
+    assert_eq!(text(s.handle("width / mm")), "26");
     assert_eq!(s.handle("fn area(b, h) { b * h }"), Outcome::Nothing);
-    assert_eq!(text(s.handle("area(width, 2) / mm")), "52.0");
+    assert_eq!(text(s.handle("area(width, 2) / mm")), "52");
     assert_eq!(
         s.handle("import \"std/materials\" as mat;"),
         Outcome::Nothing
     );
-    assert_eq!(text(s.handle("mat::steel.E / GPa")), "200.0");
+    assert_eq!(text(s.handle("mat::steel.E / GPa")), "200");
     assert_eq!(
         text(s.handle("mat::shear_modulus(mat::steel) / GPa")),
-        "76.92307692307692"
+        // E/(2(1 + ν)) = 200/2.6 GPa, printed with 6 significant digits (issue 15).
+        "76.9231"
     );
 }
 
