@@ -141,17 +141,22 @@ fn every_registered_function_has_a_doc_line() {
     let engine = geardyn::script::engine(&ctx);
     let json: serde_json::Value =
         serde_json::from_str(&engine.gen_fn_metadata_to_json(false).unwrap()).unwrap();
+    // All offenders are listed at once, so one run shows every missing doc line.
+    let mut bare = Vec::new();
     for f in json["functions"].as_array().unwrap() {
         let name = f["name"].as_str().unwrap();
         let exempt = !name.chars().next().unwrap().is_alphabetic()
             || ["to_string", "to_debug", "index$get$"].contains(&name);
         let has_doc = f["docComments"].as_array().is_some_and(|d| !d.is_empty());
-        assert!(
-            exempt || has_doc,
-            "`{}` is registered without a doc line",
-            f["signature"]
-        );
+        if !exempt && !has_doc {
+            bare.push(f["signature"].as_str().unwrap_or("?").to_string());
+        }
     }
+    assert!(
+        bare.is_empty(),
+        "registered without a doc line: {}",
+        bare.join("; ")
+    );
 }
 
 #[test]
