@@ -232,7 +232,13 @@ fn bad_case_tables_are_refused_with_the_reason() {
             "relief\n1\n",
             "uses `torque` without defining or defaulting it",
         ),
-        ("torque\n100 Nm\n", "`100 Nm` is not a number"),
+        // `100 Nm` is now read as a torque (the printed form of a quantity, issue 15); a
+        // decimal comma is not a number times units.
+        ("torque\n1,5*Nm\n", "`torque`: --set torque=1,5*Nm"),
+        (
+            "torque\n1,5*Nm\n",
+            "write a number times units, e.g. `100*Nm`",
+        ),
         (
             "torque\n50*nm\n",
             "`nm` in `50*nm` is not a unit (did you mean `Nm`?)",
@@ -633,7 +639,7 @@ fn record_calls_merge_with_the_returned_map_and_refuse_what_json_cannot_hold() {
         r["error"]
             .as_str()
             .unwrap()
-            .contains("returned a number, not a map of results"),
+            .contains("returned a quantity, not a map of results"),
         "{r}"
     );
 }

@@ -111,12 +111,12 @@ fn read_csv_skip_and_keep_say_what_they_did() {
         "csv-policies",
         &[("f.csv", csv)],
         r#"
-let s = read_csv("f.csv", #{ non_finite: "skip" });
-assert(s.len == 3 && s.x[1] == 0.2 && s.mean() == 1.0, "skip drops the rows");
+let sk = read_csv("f.csv", #{ non_finite: "skip" });
+assert(sk.len == 3 && sk.x[1] == 0.2*s && sk.mean() == 1*N, "skip drops the rows");
 let k = read_csv("f.csv", #{ non_finite: "keep" });
 assert(k.len == 5 && k.non_finite() == 2, "keep holds the values");
-assert(k.max() == 4.0 && k.min() == -2.0 && k.mean() == 1.0 && k.ptp() == 6.0, "finite statistics");
-assert(k.x_at_max() == 0.2, "x_at_max over finite samples");
+assert(k.max() == 4*N && k.min() == -2*N && k.mean() == 1*N && k.ptp() == 6*N, "finite statistics");
+assert(k.x_at_max() == 0.2*s, "x_at_max over finite samples");
 "#,
     );
     let joined = w.join("\n");
@@ -143,14 +143,14 @@ fn statistics_of_a_series_with_nan_agree_and_print_the_count() {
         "stats",
         &[],
         r#"
-let s = series([0.0, 1.0, 2.0, 3.0, 4.0], [1.0, 0.0 / 0.0, 4.0, 1.0 / 0.0, 2.0], #{ name: "f", unit: "N" });
-assert(s.non_finite() == 2, "count");
-assert_close(s.mean(), 7.0 / 3.0, 1e-15, "mean of the finite samples");
-assert_close(s.rms(), sqrt(7.0), 1e-15, "rms of the finite samples");
-assert(s.min() <= s.mean() && s.mean() <= s.max() && s.max() == 4.0, "consistent");
-let p = peak(s);
-assert(p.y == 4.0 && p.x == 2.0 && p.index == 2, "peak agrees with max and x_at_max");
-let text = `${s}`;
+let f = series([0.0, 1.0, 2.0, 3.0, 4.0], [1.0, 0.0 / 0.0, 4.0, 1.0 / 0.0, 2.0], #{ name: "f", unit: "N" });
+assert(f.non_finite() == 2, "count");
+assert_close(f.mean(), 7.0 / 3.0 * N, 1e-15, "mean of the finite samples");
+assert_close(f.rms(), sqrt(7.0) * N, 1e-15, "rms of the finite samples");
+assert(f.min() <= f.mean() && f.mean() <= f.max() && f.max() == 4*N, "consistent");
+let p = peak(f);
+assert(p.y == 4*N && p.x == 2*s && p.index == 2, "peak agrees with max and x_at_max");
+let text = `${f}`;
 assert(text.contains("2 non-finite samples skipped, statistics over the 3 finite ones"), text);
 "#,
     );
@@ -271,7 +271,7 @@ fn ste_tables_and_gearbox_json_refuse_non_finite_numbers_with_line_and_column() 
     let script = r#"
 import "std/paper" as paper;
 let pair = paper::pair(50*um);
-let t = ste_table("s.csv", #{ pinion: pair.pinion, torque: 100.0 });
+let t = ste_table("s.csv", #{ pinion: pair.pinion, torque: 100*Nm });
 "#;
     let e = err("ste", &[("s.csv", ste)], script);
     assert!(
@@ -281,7 +281,7 @@ let t = ste_table("s.csv", #{ pinion: pair.pinion, torque: 100.0 });
     let (dir, w) = ok(
         "ste-skip",
         &[("s.csv", ste)],
-        &script.replace("torque: 100.0 }", "torque: 100.0, non_finite: \"skip\" }"),
+        &script.replace("torque: 100*Nm }", "torque: 100*Nm, non_finite: \"skip\" }"),
     );
     assert!(
         w.join("\n").contains(
@@ -341,7 +341,7 @@ let t = linspace(0.0, 2047.0 / 1000.0, 2048);
 let y = [];
 for ti in t {{ y.push(sin(2.0 * PI() * 50.0 * ti)); }}
 let x = series(t, y, #{{ name: "torsion", unit: "N*m" }});
-let w = 2.0 * PI() * (30.0 * 1000.0 / 28.0) / 60.0 * {factor};
+let w = (30.0 * 1000.0 / 28.0) * {factor} * rpm;
 let sg = spectrogram(x, #{{ speed: w, orders: [14, 28], length: 256 }});
 let sp = spectrum(x, #{{ speed: w, orders: [14, 28] }});
 "#
@@ -385,7 +385,7 @@ let y = [];
 for ti in t { y.push(sin(2.0 * PI() * 100.0 * ti)); }
 let sg = spectrogram(series(t, y, #{ name: "x" }), #{ length: 256 });
 let r = sg.ridge();
-assert(abs(r[3] - 100.0) < 1000.0 / 256.0, `ridge ${r[3]} Hz`);
+assert(abs(r[3] - 100*Hz) < 1000*Hz / 256.0, `ridge ${r[3]}`);
 sg.save("sg.svg");
 let sg2 = spectrogram(series(t, y, #{ name: "x" }));
 assert(sg2.frames >= 1, "default options");
@@ -408,7 +408,7 @@ let t = linspace(0.0, 2047.0 / 1000.0, 2048);
 let y = [];
 for ti in t { y.push(sin(2.0 * PI() * 50.0 * ti)); }
 let x = series(t, y, #{ name: "torsion" });
-let tr = order_track(x, #{ speed: 2.0 * PI() * 1200.0 / 60.0, orders: [28], revolutions: 4 });
+let tr = order_track(x, #{ speed: 1200*rpm, orders: [28], revolutions: 4 });
 "#,
     );
     // 28 × 1200 rpm / 60 = 560 Hz > 500 Hz; crossing at 1071 rpm; needed 2 × 560 = 1120 Hz.
@@ -428,8 +428,8 @@ fn oned_results_json_goes_through_the_checked_writer_and_reads_back() {
         let data = #{ module: 3.175*mm, face_width: 26*mm, rack: "A", bore: 20*mm };
         let pair = mesh(gear(data + #{ name: "p", teeth: 28, helix_angle: 20*deg }),
                         gear(data + #{ name: "w", teeth: 53, helix_angle: -20*deg }));
-        let model = oned(pair, #{ stiffness: pair.ste(#{ torque: 100*Nm }), inertia1: 0.0115,
-                                  inertia2: 0.0115, damping_ratio: 0.05 });
+        let model = oned(pair, #{ stiffness: pair.ste(#{ torque: 100*Nm }), inertia1: 0.0115*kg*m**2,
+                                  inertia2: 0.0115*kg*m**2, damping_ratio: 0.05 });
         let r = model.simulate(runup(1000*rpm, 2000*rpm, 0.05*s));
         r.to_json("run.json");
         let back = read_json("run.json");

@@ -39,17 +39,18 @@ fn pseudo_modal_40_modes_match_the_full_paper_gearbox_through_resonance() {
 const ROTORS: &str = r#"
 import "std/paper" as paper;
 let pair = paper::pair(50*um);
-let kc = 1e4;
-let opts = #{ drive_inertia: 0.0115, load_inertia: 0.0115, coupling: kc, shaft_modulus: 2e14,
-              k_radial: 1e12, k_axial: 1e12 };
+let kc = 1e4*Nm_per_rad;
+let i_add = 0.0115*kg*m**2;
+let opts = #{ drive_inertia: i_add, load_inertia: i_add, coupling: kc, shaft_modulus: 2e14*Pa,
+              k_radial: 1e12*N_per_m, k_axial: 1e12*N_per_m };
 let box = paper::gearbox(pair, 100*Nm, opts);
 // The rigid rotor of each shaft: the added inertia, the blank and the 120 mm, 20 mm shaft's own
 // ρ·π·d⁴/32·L (closed form; the sum is exact, 1e-12).
-let shaft = 7850.0 * 3.141592653589793 * (0.02 ** 4) / 32.0 * 0.12;
+let shaft = 7850.0*kg/m**3 * 3.141592653589793 * (20*mm) ** 4 / 32.0 * 120*mm;
 let i_in = box.polar_inertia("input");
 let i_out = box.polar_inertia("output");
-assert_close(i_in, 0.0115 + pair.pinion.polar_inertia + shaft, 1e-12, "input rotor");
-assert_close(i_out, 0.0115 + pair.wheel.polar_inertia + shaft, 1e-12, "output rotor");
+assert_close(i_in, i_add + pair.pinion.polar_inertia + shaft, 1e-12, "input rotor");
+assert_close(i_out, i_add + pair.wheel.polar_inertia + shaft, 1e-12, "output rotor");
 // With near-rigid shafts the train rolls as one body on the load coupling: the lowest mode is
 // √(k_c/I_eq)/2π with I_eq = I_out + I_in·(r_b2/r_b1)² at the load (THEORY §I.2). 1 %: the
 // mesh compliance in series shifts it by about (f/f_mesh)²/2 ≈ 0.2 % and the stiffened shafts'

@@ -148,7 +148,7 @@ fn the_xml_checker_rejects_broken_svg() {
 /// A 600 → 1800 rpm run-up in 3 s of a 28-tooth pinion; orders 28× (1 N) and 56× (0.3 N).
 const RUNUP: &str = r#"
 let speed = series([0.0, 3.0], [600 * rpm, 1800 * rpm], #{ name: "speed", unit: "rad/s" });
-let probe = order_signal(speed, #{ sample_rate: 16384, orders: [28, 56], amplitudes: [1.0, 0.3], name: "probe", unit: "N" });
+let probe = order_signal(speed, #{ sample_rate: 16384*Hz, orders: [28, 56], amplitudes: [1.0, 0.3], name: "probe", unit: "N" });
 "#;
 
 #[test]
@@ -157,7 +157,7 @@ fn spectrogram_svg_holds_axes_colour_bar_and_order_lines_and_stays_small() {
     // renderer MAX-bins them to at most 300 × 256 cells.
     let script = r#"
 let speed = series([0.0, 4.0], [600 * rpm, 3000 * rpm], #{ name: "speed", unit: "rad/s" });
-let probe = order_signal(speed, #{ sample_rate: 100000, orders: [28, 56], amplitudes: [1.0, 0.3], name: "probe", unit: "N" });
+let probe = order_signal(speed, #{ sample_rate: 100000*Hz, orders: [28, 56], amplitudes: [1.0, 0.3], name: "probe", unit: "N" });
 let sg = spectrogram(probe, #{ length: 1024, db: true, speed: speed, orders: [28, 56], title: "run-up" });
 assert(sg.frames == 780 && sg.bins == 513, "frames and bins");
 sg.save("sg.svg");
@@ -194,7 +194,7 @@ fn order_map_campbell_and_waterfall_are_valid_svg() {
         "{RUNUP}{}",
         r#"
 order_map(probe, #{ speed: speed, max_order: 80, title: "map" }).save("map.svg");
-let cd = campbell(#{ speeds: [0.0, 3000 * rpm], frequencies: [700.0, 1500.0], orders: [28, 56] });
+let cd = campbell(#{ speeds: [0.0, 3000 * rpm], frequencies: [700*Hz, 1500*Hz], orders: [28, 56] });
 cd.save("campbell.svg");
 waterfall(probe, #{ length: 1024, speed: speed, db: true, max_traces: 20 }).save("waterfall.svg");
 "#
@@ -233,13 +233,13 @@ fn small_campbell_matches_its_golden_svg() {
     let dir = run_ok(
         "golden",
         r#"
-let cd = campbell(#{ speeds: [0.0, 2000 * rpm], frequencies: [[400.0, 380.0]], orders: [20], width: 400, height: 300, title: "small" });
+let cd = campbell(#{ speeds: [0.0, 2000 * rpm], frequencies: [[400*Hz, 380*Hz]], orders: [20], width: 400, height: 300, title: "small" });
 cd.save("c.svg");
 // A falling mode f = 400 − 0.01·n Hz (n in rpm) meets 20× (f = n/3) at n = 400/(1/3 + 0.01):
 // both lines are straight, so the interpolated crossing is exact to roundoff.
 assert(cd.crossings.len() == 1, "one crossing");
 assert_close(cd.crossings[0].speed / rpm, 400.0 / (1.0 / 3.0 + 0.01), 1e-12, "crossing speed");
-assert_close(cd.crossings[0].frequency, 400.0 / (1.0 / 3.0 + 0.01) / 3.0, 1e-12, "crossing frequency");
+assert_close(cd.crossings[0].frequency, 400.0 / (1.0 / 3.0 + 0.01) / 3.0 * Hz, 1e-12, "crossing frequency");
 "#,
     );
     common::golden("campbell_small.svg", &read(&dir, "c.svg"));
@@ -253,7 +253,7 @@ fn report_inlines_every_kind_of_plot_and_is_reproducible() {
         r#"
 let sg = spectrogram(probe, #{ length: 1024, speed: speed, orders: [28] });
 let items = [plot(probe), sg, order_map(probe, #{ speed: speed, max_order: 60 }),
-             campbell(#{ speeds: [0.0, 2000 * rpm], frequencies: [700.0], orders: [28] }), waterfall(sg)];
+             campbell(#{ speeds: [0.0, 2000 * rpm], frequencies: [700*Hz], orders: [28] }), waterfall(sg)];
 let opts = #{ title: "run <7>", numbers: #{ "peak force": [1234.5678, "N"], teeth: 28 }, notes: ["first", "second"] };
 report("a.html", items, opts);
 report("b.html", items, opts);
@@ -301,15 +301,15 @@ fn csv_round_trip_is_exact() {
         r#"
 let t = [0.0, 0.1, 0.2, 0.30000000000000004];
 let y = [1.0 / 3.0, -2.5e-9, 7e12, PI()];
-let s = series(t, y, #{ name: "mesh force", unit: "N" });
-s.to_csv("f.csv");
+let f = series(t, y, #{ name: "mesh force", unit: "N" });
+f.to_csv("f.csv");
 let b = read_csv("f.csv", #{ column: "mesh force" });
 assert(b.name == "mesh force" && b.unit == "N", "name and unit from the header");
-for i in 0..4 { assert(b[i] == y[i] && b.x[i] == t[i], `sample ${i}`); }
+for i in 0..4 { assert(b[i] / N == y[i] && b.x[i] / s == t[i], `sample ${i}`); }
 let c = read_csv("ms.csv", #{ column: "force", scale: 1000.0, unit: "N" });
-assert(c.len == 3 && c.x[1] == 0.002 && c[1] == 2000.0 && c.unit == "N", "ms converted to s, kN scaled to N");
-let d = read_csv("ms.csv", #{ column: 2, sample_rate: 10.0 });
-assert(d.x[1] == 0.1 && d[0] == 5.0 && d.unit == "kN", "column by index, time from the sample rate");
+assert(c.len == 3 && c.x[1] == 0.002*s && c[1] == 2000*N && c.unit == "N", "ms converted to s, kN scaled to N");
+let d = read_csv("ms.csv", #{ column: 2, sample_rate: 10*Hz });
+assert(d.x[1] == 0.1*s && d[0] == 5*kN && d.unit == "kN", "column by index, time from the sample rate");
 "#,
     );
     r.unwrap();
@@ -402,15 +402,15 @@ fn window_correction_reads_a_sine_amplitude_right() {
     run_ok(
         "window",
         r#"
-let speed = series([0.0, 4095.0 / 4096.0], [2.0 * PI(), 2.0 * PI()]);
-let x = order_signal(speed, #{ sample_rate: 4096, orders: [100], amplitudes: [2.5], unit: "N" });
+let speed = series([0.0, 4095.0 / 4096.0], [60*rpm, 60*rpm]);
+let x = order_signal(speed, #{ sample_rate: 4096*Hz, orders: [100], amplitudes: [2.5], unit: "N" });
 assert(x.len == 4096, "4096 samples");
 for w in ["hann", "rectangular", "hamming", "blackman", "flat_top"] {
     let p = peak(spectrum(x, #{ window: w }));
-    assert_close(p.y, 2.5, 1e-9, `${w} amplitude`);
-    assert_close(p.x, 100.0, 1e-12, `${w} frequency`);
+    assert_close(p.y, 2.5*N, 1e-9, `${w} amplitude`);
+    assert_close(p.x, 100*Hz, 1e-12, `${w} frequency`);
 }
-assert_close(peak(spectrum(x, #{ kind: "rms" })).y, 2.5 / sqrt(2.0), 1e-9, "rms");
+assert_close(peak(spectrum(x, #{ kind: "rms" })).y, 2.5 / sqrt(2.0) * N, 1e-9, "rms");
 assert_close(peak(spectrum(x, #{ db: true })).y, 20.0 * log(2.5), 1e-9, "dB re 1 N");
 "#,
     );
@@ -427,18 +427,18 @@ fn order_tracking_with_a_mesh_phase_reference_recovers_the_amplitude() {
         r#"
 let w = 1500 * rpm;
 let speed = series([0.0, 2.0], [w, w]);
-let x = order_signal(speed, #{ sample_rate: 20000, orders: [28], amplitudes: [0.8], name: "dte", unit: "m" });
+let x = order_signal(speed, #{ sample_rate: 20000*Hz, orders: [28], amplitudes: [0.8], name: "dte", unit: "m" });
 let t = linspace(0.0, 2.0, 40001);
 let ph = [];
-for ti in t { ph.push((28.0 * w * ti / (2.0 * PI())) % 1.0); }
+for ti in t { ph.push((28.0 * (w / rev / Hz) * ti) % 1.0); }
 let phase = series(t, ph, #{ name: "mesh phase", unit: "" });
 let tr = order_track(x, #{ phase: phase, teeth: 28, orders: [28], x: "time" });
-assert_close(tr[0].min(), 0.8, 0.01, "28× amplitude, lowest block");
-assert_close(tr[0].max(), 0.8, 0.01, "28× amplitude, highest block");
-assert(tr[0].x.max() < 2.0 && tr[0].x.min() > 0.0, "over time in s");
+assert_close(tr[0].min(), 0.8*m, 0.01, "28× amplitude, lowest block");
+assert_close(tr[0].max(), 0.8*m, 0.01, "28× amplitude, highest block");
+assert(tr[0].x.max() < 2*s && tr[0].x.min() > 0*s, "over time in s");
 let env = envelope(x, #{ phase: phase, teeth: 28 });
 assert_close(env.max.x.mean(), w, 1e-6, "cycle speed");
-assert_close(against_rpm(env.max).x.mean(), 1500.0, 1e-6, "the same in rpm");
+assert_close(against_rpm(env.max).x.mean(), 1500*rpm, 1e-6, "the same in rpm");
 "#,
     );
 }
@@ -455,7 +455,7 @@ fn bad_options_are_refused_with_a_clear_sentence() {
             "order lines need option `speed`",
         ),
         (
-            "let g = spectrogram(probe, #{ speed: 100.0, x: \"speed\" });",
+            "let g = spectrogram(probe, #{ speed: 100*rpm, x: \"speed\" });",
             "a constant speed cannot span an axis",
         ),
         (
@@ -487,7 +487,7 @@ fn bad_options_are_refused_with_a_clear_sentence() {
             "report: item 0 is a series, not a plot",
         ),
         (
-            "let c = campbell(#{ speeds: [10.0, 5.0] });",
+            "let c = campbell(#{ speeds: [10*rpm, 5*rpm] });",
             "at least 2 ascending speeds",
         ),
         (
@@ -513,9 +513,9 @@ fn std_signals_runup_analysis_feeds_a_report() {
         "{RUNUP}{}",
         r#"
 import "std/signals" as sig;
-let a = sig::runup_analysis(probe, sig::runup(600 * rpm, 1800 * rpm, 3.0), 28, 2);
-assert_close(a.tracks[0].mean(), 1.0, 1e-6, "28×");
-assert_close(a.tracks[1].mean(), 0.3, 1e-6, "56×");
+let a = sig::runup_analysis(probe, sig::runup(600 * rpm, 1800 * rpm, 3*s), 28, 2);
+assert_close(a.tracks[0].mean(), 1*N, 1e-6, "28×");
+assert_close(a.tracks[1].mean(), 0.3*N, 1e-6, "56×");
 assert(a.envelope.cycles_per_rev == 28.0, "mesh cycles");
 report("r.html", a.plots, #{ title: "recipe" });
 "#
@@ -572,7 +572,7 @@ let sig = series(t, y, #{ name: "tone", unit: "N" });
 let sg = spectrogram(sig);
 sg.save("sg_default.svg");
 assert(sg.frames == 7 && sg.frame_length == 4096 && sg.hop == 2048 && sg.bins == 2049, `${sg}`);
-assert_close(sg.resolution, 4.0, 1e-12, "bin width fs/N");
+assert_close(sg.resolution, 4*Hz, 1e-12, "bin width fs/N");
 "#;
     let dir = run_ok("spectrogram-defaults", script);
     let svg = read(&dir, "sg_default.svg");
