@@ -398,7 +398,13 @@ mod tests {
         let e = |text: &str| CaseTable::from_csv(text).unwrap_err().to_string();
         assert!(e("torque\n50*nm\n").contains("`nm` in `50*nm` is not a unit (did you mean `Nm`?)"));
         assert!(e("torque [N*m]\n50*Nm\n").contains("has a unit of its own"));
-        assert!(e("torque [Nmm]\n50\n").contains("`Nmm` in `Nmm` is not a unit"));
+        assert!(e("torque [Nmn]\n50\n").contains("`Nmn` in `Nmn` is not a unit"));
+        // `Nmm` is a table unit since issue 15: the header reads and the value carries it.
+        let nmm = CaseTable::from_csv("torque [Nmm]\n50\n").unwrap();
+        assert_eq!(
+            nmm.case(0).unwrap().values,
+            vec![("torque".into(), "50*(Nmm)".into())]
+        );
         assert!(e("torque, relief\n50\n").contains("line 2: 1 values for 2 columns"));
         assert!(e("torque, relief\n50,\n").contains("line 2: no value for `relief`"));
         assert!(e("torque\n50\n60\n50\n").contains("cases 0 and 2 (lines 2 and 4) are the same"));
