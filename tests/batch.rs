@@ -232,11 +232,11 @@ fn bad_case_tables_are_refused_with_the_reason() {
             "relief\n1\n",
             "uses `torque` without defining or defaulting it",
         ),
-        // `100 Nm` is now read as a torque (the printed form of a quantity, issue 15); a
-        // decimal comma is not a number times units.
-        ("torque\n1,5*Nm\n", "`torque`: --set torque=1,5*Nm"),
+        // `100 Nm` is now read as a torque (the printed form of a quantity, issue 15); units
+        // side by side without `*` are not a number times units.
+        ("torque\n100 N m\n", "`torque`: --set torque=100 N m"),
         (
-            "torque\n1,5*Nm\n",
+            "torque\n100 N m\n",
             "write a number times units, e.g. `100*Nm`",
         ),
         (
@@ -254,7 +254,11 @@ fn bad_case_tables_are_refused_with_the_reason() {
         ),
         (
             "torque\n50*Nm\nfifty\n",
-            "case 0 is a number but case 1 (line 3) is text",
+            "case 0 is a torque (N·m) but case 1 (line 3) is text",
+        ),
+        (
+            "torque\n50*Nm\n60\n",
+            "case 0 is a torque (N·m) but case 1 (line 3) is a number",
         ),
         ("torque, relief\n50\n", "line 2: 1 values for 2 columns"),
     ];

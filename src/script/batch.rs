@@ -182,13 +182,18 @@ pub fn to_json(v: &Dynamic, what: &str) -> Result<serde_json::Value, String> {
     })
 }
 
-fn kind(v: &Dynamic) -> &'static str {
+/// What a case value is, for the one-kind-per-column check: a quantity by its dimension (so a
+/// column mixing `50*Nm` and a plain `60` is a unit slip), a number, true/false or text.
+fn kind(v: &Dynamic) -> String {
+    if let Some(q) = v.clone().try_cast::<crate::quantity::Quantity>() {
+        return format!("a {}", q.dim.describe());
+    }
     if v.is_int() || v.is_float() {
-        "a number"
+        "a number".into()
     } else if v.is_bool() {
-        "true/false"
+        "true/false".into()
     } else {
-        "text"
+        "text".into()
     }
 }
 
@@ -257,14 +262,17 @@ pub fn check_columns(study: &Study, table: &CaseTable) -> Result<Vec<String>, St
 
 /// Each column holds one kind of value and no two cases have the same values.
 fn check_values(table: &CaseTable) -> Result<(), String> {
-    let mut first: BTreeMap<String, (usize, &'static str)> = BTreeMap::new();
+    let mut first: BTreeMap<String, (usize, String)> = BTreeMap::new();
     let mut seen: BTreeMap<String, usize> = BTreeMap::new();
     for case in table.cases() {
         let values = case_values(&case).map_err(|e| format!("error: {e}"))?;
         let mut key = String::new();
         for (name, v) in &values {
             let k = kind(v);
-            let (c0, k0) = *first.entry(name.clone()).or_insert((case.index, k));
+            let (c0, k0) = first
+                .entry(name.clone())
+                .or_insert((case.index, k.clone()))
+                .clone();
             if k != k0 {
                 return Err(format!(
                     "error: case table column `{name}`: case {c0} is {k0} but case {} (line {}) is {k} (`{v}`); a unit slip?",
