@@ -208,7 +208,8 @@ fn a_bench_case_prints_its_ratio_the_machine_and_the_load() {
         serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let r = &v[0]["ratio"];
     assert_eq!(r["reference"], "oned-floor-summaries");
-    assert!((r["ratio"]["median"].as_f64().unwrap() - ratio).abs() <= 5e-4 * ratio);
+    // The table prints the ratio with 3 decimals: it is the JSON median rounded to 5e-4.
+    assert!((r["ratio"]["median"].as_f64().unwrap() - ratio).abs() <= 5.0001e-4);
     // Without a comparison a case is timed alone, and a missing baseline binary is refused.
     let o = geardyn(&["bench", "nothing-is-called-this"]);
     assert_eq!(o.status.code(), Some(1));

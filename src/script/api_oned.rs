@@ -447,8 +447,8 @@ mod tests {
                 "torque_ramp: `from` is a torque (N·m): write `50*Nm`",
             ),
             (
-                "profile([[0, 500*rpm], [1*s, 1500*rpm]])",
-                "profile: `point 0 time` is a time (s): write `0*s`",
+                "profile([[0*s, 500*rpm], [1, 1500*rpm]])",
+                "profile: `point 1 time` is a time (s): write `1*s`",
             ),
             (
                 "torque_table([[0*s, 50*N], [1*s, 100*Nm]])",

@@ -19,7 +19,7 @@ LONG_RUN = """
 let data = #{ module: 3.175*mm, pressure_angle: 20*deg, face_width: 26*mm, rack: "A", bore: 20*mm };
 let pair = mesh(gear(data + #{ name: "pinion", teeth: 28, helix_angle: 20*deg }),
                 gear(data + #{ name: "wheel", teeth: 53, helix_angle: -20*deg }), #{ backlash: 50*um });
-let model = oned(pair, #{ stiffness: 2e8, torque: 100*Nm, inertia1: 0.0115, inertia2: 0.0115, damping_ratio: 0.05 });
+let model = oned(pair, #{ stiffness: 2e8*N_per_m, torque: 100*Nm, inertia1: 0.0115*kg*m**2, inertia2: 0.0115*kg*m**2, damping_ratio: 0.05 });
 let before = "kept";
 let r = model.simulate(runup(1000*rpm, 15000*rpm, 1000*s), #{ steps_per_mesh: 32, record: "none" });
 """
@@ -102,7 +102,7 @@ def main():
         check(rep["status"] == "ok", "a message with a bad signature is dropped and the kernel goes on")
 
         # A plot of 2.24 M points is reduced to a picture of bounded size.
-        rep, outs = run(kc, "let m2 = oned(pair, #{ stiffness: 2e8, torque: 100*Nm, inertia1: 0.0115, inertia2: 0.0115 });\nplot(m2.simulate(runup(1000*rpm, 15000*rpm, 10*s), #{ steps_per_mesh: 32 }).mesh_force)")
+        rep, outs = run(kc, "let m2 = oned(pair, #{ stiffness: 2e8*N_per_m, torque: 100*Nm, inertia1: 0.0115*kg*m**2, inertia2: 0.0115*kg*m**2 });\nplot(m2.simulate(runup(1000*rpm, 15000*rpm, 10*s), #{ steps_per_mesh: 32 }).mesh_force)")
         svg = of_type(outs, "execute_result")[0]["data"].get("image/svg+xml", "")
         check(0 < len(svg) < 2_000_000, f"a 2.24 M-point plot is shown reduced ({len(svg) / 1e3:.0f} kB)")
 
