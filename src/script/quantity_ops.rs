@@ -92,7 +92,9 @@ pub fn unit_q(text: &str) -> Quantity {
 
 /// "1/m" as the parser reads it ("/m"): the SI texts of reciprocal dimensions start with 1.
 fn per(t: &str) -> &str {
-    t.strip_prefix('1').filter(|r| r.starts_with('/')).unwrap_or(t)
+    t.strip_prefix('1')
+        .filter(|r| r.starts_with('/'))
+        .unwrap_or(t)
 }
 
 /// The dimension of a binding's declared unit text; the text must be made of table units
