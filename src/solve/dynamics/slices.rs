@@ -930,6 +930,33 @@ fn count_twist_step(which: usize) {
     });
 }
 
+/// The m slice rows of a [`TwistedBranch`] system (row i: the step equation of slice i, its
+/// residual `r0(i)` less Σ_j c_ij·b_j, the slopes d_j on the diagonal block and −c_ij·k_j in the
+/// column of slice j's twist), shared by the linear solve and the Newton refinement; `dims` is
+/// (m, the row length m + twists, the m×m compliance).
+fn slice_rows(
+    (a, rhs): (&mut [f64], &mut [f64]),
+    (m, nn, cap): (usize, usize, &[f64]),
+    r0: impl Fn(usize) -> f64,
+    (b, d, k): (&[f64], &[f64], &[f64]),
+    of: &[usize],
+) {
+    for i in 0..m {
+        let row = &mut a[i * nn..(i + 1) * nn];
+        row[m..].iter_mut().for_each(|v| *v = 0.0);
+        let mut r = r0(i);
+        for j in 0..m {
+            let cij = cap[i * m + j];
+            r -= cij * b[j];
+            row[j] = cij * d[j] + if i == j { 1.0 } else { 0.0 };
+            if of[j] != usize::MAX {
+                row[m + of[j]] -= cij * k[j];
+            }
+        }
+        rhs[i] = r;
+    }
+}
+
 /// The exact branch solve of a step's springs with the hub twists of the sliced meshes as
 /// extra unknowns (THEORY.md §D.6, "The hub twist in the step"): with the branch set fixed the
 /// slices' laws are affine in (δ, t) and the twist equation t_G = c_G·Σ_{j∈G} k_j(δ_j − e_j −
@@ -1034,20 +1061,13 @@ impl TwistedBranch {
             self.b[j] = be;
             self.k[j] = if st != 0 { steps[j].k } else { 0.0 };
         }
-        for i in 0..m {
-            let row = &mut self.a[i * nn..(i + 1) * nn];
-            row[m..].iter_mut().for_each(|v| *v = 0.0);
-            let mut r = steps[i].d0;
-            for j in 0..m {
-                let cij = cap[i * m + j];
-                r -= cij * self.b[j];
-                row[j] = cij * self.d[j] + if i == j { 1.0 } else { 0.0 };
-                if self.of[j] != usize::MAX {
-                    row[m + self.of[j]] -= cij * self.k[j];
-                }
-            }
-            self.rhs[i] = r;
-        }
+        slice_rows(
+            (&mut self.a, &mut self.rhs),
+            (m, nn, cap),
+            |i| steps[i].d0,
+            (&self.b, &self.d, &self.k),
+            &self.of,
+        );
         for (gi, &(start, len, c)) in self.groups.iter().enumerate() {
             let row = &mut self.a[(m + gi) * nn..(m + gi + 1) * nn];
             row.iter_mut().for_each(|v| *v = 0.0);
@@ -1094,20 +1114,14 @@ impl TwistedBranch {
                 self.d[j] = df;
                 self.kt[j] = df - (meshes[j].c * a1 - meshes[j].kappa);
             }
-            for i in 0..m {
-                let row = &mut self.a[i * nn..(i + 1) * nn];
-                row[m..].iter_mut().for_each(|v| *v = 0.0);
-                let mut r = steps[i].d0 - self.x[i];
-                for j in 0..m {
-                    let cij = cap[i * m + j];
-                    r -= cij * self.b[j];
-                    row[j] = cij * self.d[j] + if i == j { 1.0 } else { 0.0 };
-                    if self.of[j] != usize::MAX {
-                        row[m + self.of[j]] -= cij * self.kt[j];
-                    }
-                }
-                self.rhs[i] = r;
-            }
+            let x = &self.x;
+            slice_rows(
+                (&mut self.a, &mut self.rhs),
+                (m, nn, cap),
+                |i| steps[i].d0 - x[i],
+                (&self.b, &self.d, &self.kt),
+                &self.of,
+            );
             for (gi, &(start, len, c)) in self.groups.iter().enumerate() {
                 let row = &mut self.a[(m + gi) * nn..(m + gi + 1) * nn];
                 row.iter_mut().for_each(|v| *v = 0.0);
