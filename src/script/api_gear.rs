@@ -166,7 +166,7 @@ pub fn register(engine: &mut Engine, ctx: &Ctx) {
 fn register_constructors(engine: &mut Engine, ctx: &Ctx) {
     let c = Arc::clone(ctx);
     def(engine, "gear", &["opts: map", "gear"],
-        "An external involute gear: #{ teeth, module (normal, m), pressure_angle (rad, default 20°), helix_angle (rad, + right hand), face_width (m), rack (\"A\"–\"D\" or #{ addendum, dedendum, tip_radius } × m_n), shift (–), bore (diameter, m), hub_radius (m: where the body is held, Sainsot's r_int; default half the bore, or the shaft radius once mounted; in [bore/2, r_f)), material, name }.",
+        "An external involute gear: #{ teeth, module (normal, a length: 3*mm), pressure_angle (an angle, default 20*deg), helix_angle (an angle, + right hand), face_width (a length), rack (\"A\"–\"D\" or #{ addendum, dedendum, tip_radius } × m_n), shift (plain, × m_n), bore (diameter, a length), hub_radius (a length: where the body is held, Sainsot's r_int; default half the bore, or the shaft radius once mounted; in [bore/2, r_f)), material, name }.",
         move |nc: NativeCallContext, map: Map| -> RResult<Gear> {
             let g = gear_from_map(&map)?;
             for w in &g.warnings {
@@ -176,7 +176,7 @@ fn register_constructors(engine: &mut Engine, ctx: &Ctx) {
         });
     for (params, doc) in [
         (&["pinion: gear", "wheel: gear", "mesh"][..], "An external pair; the pinion drives. Tight-mesh centre distance from the shifts, no backlash."),
-        (&["pinion: gear", "wheel: gear", "opts: map", "mesh"][..], "An external pair with #{ center_distance (m; default from the shifts), backlash (m, along the transverse line of action) }."),
+        (&["pinion: gear", "wheel: gear", "opts: map", "mesh"][..], "An external pair with #{ center_distance (a length; default from the shifts), backlash (a length along the transverse line of action, e.g. 50*um) }."),
     ] {
         let c = Arc::clone(ctx);
         if params.len() == 3 {
