@@ -615,6 +615,17 @@ pub fn parse(text: &str) -> Result<Quantity, ParseError> {
     Ok(q)
 }
 
+/// Read a unit expression without a number ("mm", "N/m", "kg·m²", and the SI texts of
+/// reciprocal dimensions such as "1/s") as a quantity of one such unit.
+pub fn parse_unit(text: &str) -> Result<Quantity, ParseError> {
+    let t = text.trim();
+    let t = t
+        .strip_prefix('1')
+        .filter(|r| r.trim_start().starts_with('/'))
+        .unwrap_or(t);
+    parse(&format!("1 {t}"))
+}
+
 /// The length of the leading floating-point number of `s` (digits, sign, point, exponent).
 fn number_end(s: &str) -> usize {
     let b = s.as_bytes();

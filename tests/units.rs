@@ -243,16 +243,15 @@ fn a_student_slip_from_the_issue_is_caught() {
 
 #[test]
 fn every_option_table_declares_readable_units_and_geardyn_doc_shows_them() {
-    use geardyn::quantity::parse;
+    use geardyn::quantity::parse_unit;
     let tables = geardyn::script::docs::option_tables();
     let mut dimensioned = 0;
     for (func, table) in &tables {
         for entry in table {
             if let Some((_, unit)) = entry.split_once(" [") {
                 let unit = unit.trim_end_matches(']');
-                let text = format!("1 {}", unit.strip_prefix('1').unwrap_or(unit));
                 assert!(
-                    parse(&text).is_ok(),
+                    parse_unit(unit).is_ok(),
                     "{func}: `{entry}` does not read as table units"
                 );
                 dimensioned += 1;

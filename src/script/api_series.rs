@@ -1,7 +1,7 @@
 //! The `series` script type: a named, unit-carrying signal backed by shared vectors.
 
 use super::args::{count, fail, floats, num, qfloats, qnum, type_of, Opts, RResult};
-use super::quantity_ops::{qv, qv_in, unit_q};
+use super::quantity_ops::{measure, q_of, qv, qv_in, unit_q};
 use super::{def, getter, warn_call, Ctx};
 use crate::quantity::{Dim, Quantity};
 use crate::series::{fmt_num, linspace, Series};
@@ -385,7 +385,10 @@ fn register_transforms(engine: &mut Engine) {
         "to_array",
         &["s: &mut series", "array"],
         "The samples as a script array of quantities of the series' unit (slow for millions of samples).",
-        |s: &mut Series| -> Array { s.y.iter().map(|v| qv_in(*v, &s.unit)).collect() },
+        |s: &mut Series| -> Array {
+            let u = unit_q(&s.unit);
+            s.y.iter().map(|v| q_of(*v, u)).collect()
+        },
     );
     def(
         engine,
@@ -402,15 +405,18 @@ fn register_transforms(engine: &mut Engine) {
         "A series of f(y) for every sample y, y a quantity of the series' unit (runs the script function per sample: slow on long series).",
         |nc: NativeCallContext, s: &mut Series, f: FnPtr| -> RResult<Series> {
             let mut y = Vec::with_capacity(s.len());
-            let mut unit: Option<String> = None;
+            // The sample unit is read once; the results take the first result's dimension.
+            let us = unit_q(&s.unit);
+            let mut dim: Option<Dim> = None;
             for v in s.y.iter() {
-                let r: Dynamic = f.call_within_context(&nc, (qv_in(*v, &s.unit),))?;
-                let u = unit.get_or_insert_with(|| {
-                    r.clone().try_cast::<Quantity>().map(|q| q.dim.unit_text()).unwrap_or_default()
+                let r: Dynamic = f.call_within_context(&nc, (q_of(*v, us),))?;
+                let d = *dim.get_or_insert_with(|| {
+                    r.clone().try_cast::<Quantity>().map_or(Dim::NONE, |q| q.dim)
                 });
-                y.push(qnum(&r, "map: result", u)?);
+                y.push(measure(&r, "map: result", d)?);
             }
-            Ok(Series { y: Arc::new(y), unit: unit.unwrap_or_default(), ..s.clone() })
+            let unit = dim.map(|d| d.unit_text()).unwrap_or_default();
+            Ok(Series { y: Arc::new(y), unit, ..s.clone() })
         });
     engine.register_indexer_get(|s: &mut Series, i: INT| -> RResult<Dynamic> {
         let n = s.len() as INT;

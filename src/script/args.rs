@@ -51,7 +51,7 @@ pub fn type_of(v: &Dynamic) -> String {
 }
 
 /// "func: `param`" from "func: param" (how messages name an argument).
-fn quoted(what: &str) -> String {
+pub(crate) fn quoted(what: &str) -> String {
     match what.split_once(": ") {
         Some((f, p)) => format!("{f}: `{}`", p.trim_start_matches("option ")),
         None => format!("`{what}`"),
@@ -137,10 +137,7 @@ pub fn qfloats(v: &Dynamic, what: &str, unit: &str) -> RResult<Vec<f64>> {
             type_of(v)
         ));
     };
-    arr.iter()
-        .enumerate()
-        .map(|(i, x)| qnum(x, &format!("{what}[{i}]"), unit))
-        .collect()
+    super::quantity_ops::measure_each(&arr, what, unit)
 }
 
 /// The name of an option-table entry: `"module [mm]"` is `module`.

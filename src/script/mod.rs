@@ -263,13 +263,14 @@ pub fn qtype(unit: &str) -> String {
 /// unit's dimension (a plain number when the unit is "").
 pub fn qgetters<T: Variant + Clone>(engine: &mut Engine, type_name: &str, rows: &[QRow<T>]) {
     for &(name, unit, doc, f) in rows {
+        let u = quantity_ops::unit_q(unit);
         getter(
             engine,
             type_name,
             name,
             &qtype(unit),
             doc,
-            move |t: &mut T| quantity_ops::qv(f(t), unit),
+            move |t: &mut T| quantity_ops::q_si(f(t), u),
         );
     }
 }

@@ -87,20 +87,13 @@ pub fn unit_q(text: &str) -> Quantity {
     if t.is_empty() || t == "–" || t == "-" {
         return plain(1.0);
     }
-    crate::quantity::parse(&format!("1 {}", per(t))).unwrap_or_else(|_| plain(1.0))
-}
-
-/// "1/m" as the parser reads it ("/m"): the SI texts of reciprocal dimensions start with 1.
-fn per(t: &str) -> &str {
-    t.strip_prefix('1')
-        .filter(|r| r.starts_with('/'))
-        .unwrap_or(t)
+    crate::quantity::parse_unit(t).unwrap_or_else(|_| plain(1.0))
 }
 
 /// The dimension of a binding's declared unit text; the text must be made of table units
 /// (a wrong declaration is a bug of the binding, caught by the option-table test).
 pub fn unit_dim(text: &str) -> Dim {
-    match crate::quantity::parse(&format!("1 {}", per(text.trim()))) {
+    match crate::quantity::parse_unit(text) {
         Ok(q) => q.dim,
         Err(e) => panic!("binding declares unit `{text}`: {e}"),
     }
@@ -109,17 +102,22 @@ pub fn unit_dim(text: &str) -> Dim {
 /// A result of the engine, `value` in SI, as a script value of the dimension of `unit`
 /// (a plain number when `unit` is "" or "–").
 pub fn qv(value: f64, unit: &str) -> Dynamic {
-    let u = unit_q(unit);
-    out(Quantity {
-        value,
-        dim: u.dim,
-        cyclic: u.cyclic,
-    })
+    q_si(value, unit_q(unit))
+}
+
+/// `value` in SI as a script value of the dimension of `u` (a [`unit_q`], read once for many
+/// values).
+pub fn q_si(value: f64, u: Quantity) -> Dynamic {
+    q_of(value, Quantity { value: 1.0, ..u })
 }
 
 /// An engine number `value` stated in `unit` (a series sample in "µm") as a script value.
 pub fn qv_in(value: f64, unit: &str) -> Dynamic {
-    let u = unit_q(unit);
+    q_of(value, unit_q(unit))
+}
+
+/// `value` stated in the unit `u` (a [`unit_q`], read once for many values) as a script value.
+pub fn q_of(value: f64, u: Quantity) -> Dynamic {
     out(Quantity {
         value: value * u.value,
         dim: u.dim,
@@ -144,11 +142,25 @@ pub fn measure(v: &Dynamic, what: &str, dim: Dim) -> RResult<f64> {
     measure_with(v, what, dim, usual_unit(dim))
 }
 
-fn measure_with(v: &Dynamic, what: &str, dim: Dim, usual: &str) -> RResult<f64> {
-    let name = match what.split_once(": ") {
-        Some((f, p)) => format!("{f}: `{p}`"),
-        None => format!("`{what}`"),
+/// The SI values of the array elements `arr`, each declared in `unit` as [`measure_in`]; the
+/// unit is read once, and an element's name (`what[i]`) is written only for an error.
+pub fn measure_each(arr: &[Dynamic], what: &str, unit: &str) -> RResult<Vec<f64>> {
+    let (dim, usual) = if unit.is_empty() {
+        (Dim::NONE, usual_unit(Dim::NONE))
+    } else {
+        (unit_dim(unit), unit)
     };
+    arr.iter()
+        .enumerate()
+        .map(|(i, x)| match x.clone().try_cast::<Quantity>() {
+            Some(q) if q.dim == dim => Ok(q.value),
+            _ => measure_with(x, &format!("{what}[{i}]"), dim, usual),
+        })
+        .collect()
+}
+
+fn measure_with(v: &Dynamic, what: &str, dim: Dim, usual: &str) -> RResult<f64> {
+    let name = super::args::quoted(what);
     if let Some(q) = v.clone().try_cast::<Quantity>() {
         if q.dim == dim {
             return Ok(q.value);
